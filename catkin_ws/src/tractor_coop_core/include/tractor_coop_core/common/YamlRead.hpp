@@ -1,0 +1,46 @@
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <vector>
+
+namespace tractor_coop {
+
+/// Reads config values from YAML with errors that name the full parameter path
+/// ("tractors.rt1.footprint.l_width") and the offending value. The one way config is read in
+/// the core; nodes use the same names for their ROS parameters.
+class YamlReader {
+ public:
+  /// `path` is the dotted name of `node` itself ("" for the document root).
+  YamlReader(YAML::Node node, std::string path);
+
+  /// Loads a file; a missing or unparsable file is an InvalidInput naming it.
+  static YamlReader fromFile(const std::string& file);
+
+  const std::string& path() const { return path_; }
+  const YAML::Node& node() const { return node_; }
+  bool has(const std::string& key) const;
+  /// Dotted name of a child key.
+  std::string name(const std::string& key) const;
+
+  YamlReader child(const std::string& key) const;  ///< required map child
+  double getDouble(const std::string& key) const;  ///< required, finite
+  double getDouble(const std::string& key, double fallback) const;
+  int getInt(const std::string& key) const;
+  int getInt(const std::string& key, int fallback) const;
+  bool getBool(const std::string& key, bool fallback) const;
+  std::string getString(const std::string& key) const;
+  std::string getString(const std::string& key, const std::string& fallback) const;
+  std::vector<double> getDoubles(const std::string& key) const;
+
+  /// Throws InvalidInput if the map holds a key not in `known` (catches typos in configs).
+  void rejectUnknownKeys(const std::vector<std::string>& known) const;
+
+ private:
+  YAML::Node required(const std::string& key) const;
+  YAML::Node node_;
+  std::string path_;
+};
+
+}  // namespace tractor_coop

@@ -18,7 +18,7 @@ endif()
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}
-  DEPENDS EIGEN3 OMPL
+  DEPENDS EIGEN3
 )
 
 # One library; sources are grouped by topic directory (common, safety, planning, ...).
@@ -39,8 +39,8 @@ add_library(${PROJECT_NAME} ${CORE_SOURCES})
 target_include_directories(${PROJECT_NAME} PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_include_directories(${PROJECT_NAME} SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME} PUBLIC PkgConfig::FCL ${OMPL_LIBRARIES} yaml-cpp)
+target_include_directories(${PROJECT_NAME} SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME} PUBLIC Eigen3::Eigen PkgConfig::FCL yaml-cpp PRIVATE ${OMPL_LIBRARIES})
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)
 set_target_properties(${PROJECT_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -66,8 +66,8 @@ install(TARGETS ${PROJECT_NAME}
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 # Micro-benchmarks (google benchmark), run by scripts/bench, never by the tests.
-find_package(benchmark QUIET)
-if(benchmark_FOUND)
+if(CATKIN_ENABLE_TESTING)
+  find_package(benchmark REQUIRED)
   file(GLOB CORE_BENCHES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cpp)
   if(DEFINED CORE_ONLY_BENCHES)
     list(FILTER CORE_BENCHES INCLUDE REGEX "/(${CORE_ONLY_BENCHES})\\.cpp$")
@@ -87,7 +87,7 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   foreach(topic ${CORE_TOPICS})
     set(topic_dir ${PROJECT_SOURCE_DIR}/test/${topic})
-    if(IS_DIRECTORY ${topic_dir})
+    if(IS_DIRECTORY "${topic_dir}")
       file(GLOB topic_tests CONFIGURE_DEPENDS ${topic_dir}/*_test.cpp)
       if(topic_tests)
         catkin_add_gtest(core_${topic}_test ${topic_tests}

@@ -1,0 +1,13 @@
+cmake_minimum_required(VERSION 3.10)
+project(tractor_coop_msgs)
+
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs geometry_msgs)
+
+add_message_files(FILES
+  TractorState.msg
+  CoopCommand.msg
+  SafetyStatus.msg
+)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+
+catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs)

@@ -1,0 +1,15 @@
+# State of one tractor as its navigator sees it. SI units, map frame (REP 105).
+std_msgs/Header header        # stamp: time of the pose estimate; frame_id: map
+string tractor_id             # "rt1", "rt2"
+geometry_msgs/Pose2D pose     # base_link (rear-axle centre) in map; theta = yaw, counter-clockwise
+float64 speed                 # m/s, signed: < 0 reversing
+float64 curvature             # 1/m, + = left (REP 103)
+int32 segment_index           # index into the route's segments (pass, turn, pass, ...); -1 before start
+int32 pass_index              # position of the current or last pass in the pass order; -1 before start
+int32 swath                   # 0-based swath index being worked (or left, in a turn)
+uint8 turn_state              # T_F of the paper: 0 working on a pass, 1..9 headland turn states
+float64 d1                    # distance to the end of the current pass along it, m (Eq. 13)
+float64 lateral_error         # signed cross-track error to the planned path, m (+ = left of path)
+bool stopped                  # holding still on a command (cooperation, link, ECU, GNSS)
+bool route_done
+string status                 # short human-readable reason when stopped ("" otherwise)

@@ -1,0 +1,59 @@
+# Shared by scripts/run, scripts/test, scripts/bench: install what is missing, build the workspace.
+# Sourced, not executed.
+set -euo pipefail
+
+REPO_DIR="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+WS_DIR="$REPO_DIR/catkin_ws"
+# Debian's python3 must win: another python3 may come first on PATH (pyenv), and ROS's Python
+# modules and pluginlib's CMake step only work with /usr/bin/python3.
+export PATH="/usr/sbin:/usr/bin:/sbin:/bin:${PATH}"
+export ROS_HOME="${ROS_HOME:-$REPO_DIR/catkin_ws/build/ros_home}"
+export ROS_LOG_DIR="${ROS_LOG_DIR:-$ROS_HOME/log}"
+
+log() { printf '[%s] %s\n' "$(basename "$0")" "$*" >&2; }
+die() { log "error: $*"; exit 1; }
+
+# Installs the Debian packages listed in scripts/lib/debian-packages.txt that are not installed yet.
+# A second run finds nothing missing and touches nothing.
+ensure_packages() {
+  local wanted missing=()
+  wanted=$(sed -e 's/#.*//' "$REPO_DIR/scripts/lib/debian-packages.txt" | tr -s ' \t\n' ' ')
+  for pkg in $wanted; do
+    if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
+      missing+=("$pkg")
+    fi
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    log "all $(echo $wanted | wc -w) Debian packages present"
+    return 0
+  fi
+  [ "$(id -u)" -eq 0 ] || die "missing packages (${missing[*]}) and not root: run as root or install them"
+  log "installing ${#missing[@]} missing Debian packages: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+# Builds the catkin workspace (Release). Extra arguments go to catkin_make (e.g. a target).
+build_workspace() {
+  cd "$WS_DIR"
+  mkdir -p src
+  [ -e src/CMakeLists.txt ] || ln -s /usr/share/catkin/cmake/toplevel.cmake src/CMakeLists.txt
+  log "building the workspace (catkin_make, Release)"
+  catkin_make -j"$(nproc)" \
+    -DCMAKE_BUILD_TYPE=Release \
+    -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
+    -DCATKIN_ENABLE_TESTING=ON "$@" > "$WS_DIR/build.log" 2>&1 || {
+      tail -n 60 "$WS_DIR/build.log" >&2
+      die "build failed (full log: $WS_DIR/build.log)"
+    }
+  cd "$REPO_DIR"
+}
+
+# Makes the built workspace's packages, nodes and messages visible in this shell.
+source_workspace() {
+  set +u
+  # shellcheck disable=SC1091
+  source "$WS_DIR/devel/setup.bash"
+  set -u
+}

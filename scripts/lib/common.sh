@@ -35,6 +35,7 @@ ensure_packages() {
 }
 
 # Builds the catkin workspace (Release). Extra arguments go to catkin_make (e.g. a target).
+# Developers may restrict the build with TRACTOR_COOP_ONLY_PACKAGES="pkg_a;pkg_b" (CI never does).
 build_workspace() {
   cd "$WS_DIR"
   mkdir -p src
@@ -43,7 +44,8 @@ build_workspace() {
   catkin_make -j"$(nproc)" \
     -DCMAKE_BUILD_TYPE=Release \
     -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
-    -DCATKIN_ENABLE_TESTING=ON "$@" > "$WS_DIR/build.log" 2>&1 || {
+    -DCATKIN_ENABLE_TESTING=ON \
+    -DCATKIN_WHITELIST_PACKAGES="${TRACTOR_COOP_ONLY_PACKAGES:-}" "$@" > "$WS_DIR/build.log" 2>&1 || {
       tail -n 60 "$WS_DIR/build.log" >&2
       die "build failed (full log: $WS_DIR/build.log)"
     }

@@ -1,0 +1,98 @@
+cmake_minimum_required(VERSION 3.10)
+project(tractor_coop_link)
+
+# The link library is ROS-free; catkin only exports it (and the generated LCM headers).
+find_package(catkin REQUIRED COMPONENTS tractor_coop_core)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+find_program(LCM_GEN lcm-gen REQUIRED)
+find_package(Threads REQUIRED)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# C++ for lcm/*.lcm, generated at build time into the devel space so that other packages (the
+# link nodes) include them as <tractor_coop_lcm/tractor_state_t.hpp>.
+set(LCM_GEN_INCLUDE_DIR ${CATKIN_DEVEL_PREFIX}/include)
+file(MAKE_DIRECTORY ${LCM_GEN_INCLUDE_DIR}/tractor_coop_lcm)
+file(GLOB LCM_TYPES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lcm/*.lcm)
+set(LCM_GEN_HEADERS)
+foreach(lcm_file ${LCM_TYPES})
+  get_filename_component(lcm_name ${lcm_file} NAME_WE)
+  list(APPEND LCM_GEN_HEADERS ${LCM_GEN_INCLUDE_DIR}/tractor_coop_lcm/${lcm_name}.hpp)
+endforeach()
+add_custom_command(
+  OUTPUT ${LCM_GEN_HEADERS}
+  COMMAND ${LCM_GEN} --cpp --cpp-hpath ${LCM_GEN_INCLUDE_DIR} ${LCM_TYPES}
+  DEPENDS ${LCM_TYPES}
+  COMMENT "lcm-gen --cpp: tractor_coop_lcm types"
+  VERBATIM)
+add_custom_target(${PROJECT_NAME}_lcmgen DEPENDS ${LCM_GEN_HEADERS})
+
+catkin_package(
+  INCLUDE_DIRS include ${LCM_GEN_INCLUDE_DIR}
+  LIBRARIES ${PROJECT_NAME}
+  CATKIN_DEPENDS tractor_coop_core
+  DEPENDS LCM SODIUM
+)
+
+add_library(${PROJECT_NAME}
+  src/PairingKey.cpp
+  src/Clock.cpp
+  src/Channels.cpp
+  src/Envelope.cpp
+  src/ReplayGuard.cpp
+  src/LinkWatchdog.cpp
+  src/LoopbackTransport.cpp
+  src/LcmTransport.cpp
+  src/SecureLink.cpp)
+add_dependencies(${PROJECT_NAME} ${PROJECT_NAME}_lcmgen)
+target_include_directories(${PROJECT_NAME} PUBLIC
+  ${PROJECT_SOURCE_DIR}/include ${LCM_GEN_INCLUDE_DIR})
+target_include_directories(${PROJECT_NAME} SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME} PUBLIC
+  ${catkin_LIBRARIES} PkgConfig::LCM PkgConfig::SODIUM Threads::Threads)
+target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)
+set_target_properties(${PROJECT_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Writes a fresh 32-byte pairing key file with mode 0600.
+add_executable(tractor_coop_keygen src/tractor_coop_keygen.cpp)
+target_link_libraries(tractor_coop_keygen ${PROJECT_NAME})
+target_compile_options(tractor_coop_keygen PRIVATE -Wall -Wextra -Werror)
+
+install(TARGETS ${PROJECT_NAME} tractor_coop_keygen
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES ${LCM_GEN_HEADERS} DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION}/tractor_coop_lcm)
+install(FILES ${LCM_TYPES} DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/lcm)
+
+# Latency benchmark (a timing program, run by scripts/bench, never by the tests).
+file(GLOB LINK_BENCHES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cpp)
+foreach(bench_src ${LINK_BENCHES})
+  get_filename_component(bench_name ${bench_src} NAME_WE)
+  add_executable(${bench_name} ${bench_src})
+  target_link_libraries(${bench_name} ${PROJECT_NAME})
+  target_compile_options(${bench_name} PRIVATE -Wall -Wextra -Werror)
+endforeach()
+
+if(CATKIN_ENABLE_TESTING)
+  # Unit tests: in-memory loopback transport and a driven clock, no network, no sleeps.
+  catkin_add_gtest(link_unit_test
+    test/pairing_key_test.cpp
+    test/envelope_test.cpp
+    test/replay_guard_test.cpp
+    test/watchdog_test.cpp
+    test/secure_link_test.cpp)
+  target_link_libraries(link_unit_test ${PROJECT_NAME} gtest_main)
+  target_compile_options(link_unit_test PRIVATE -Wall -Wextra -Werror)
+  # Rogue sender over real LCM UDP multicast on this host (ttl=0).
+  catkin_add_gtest(link_lcm_test test/rogue_sender_test.cpp)
+  target_link_libraries(link_lcm_test ${PROJECT_NAME} gtest_main)
+  target_compile_options(link_lcm_test PRIVATE -Wall -Wextra -Werror)
+endif()

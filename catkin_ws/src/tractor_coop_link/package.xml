@@ -1,0 +1,16 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>tractor_coop_link</name>
+  <version>0.1.0</version>
+  <description>Authenticated inter-robot link of tractor_coop over LCM: LCM types, HMAC-SHA256 envelope with replay protection, heartbeat and link watchdog, link statistics. The library has no ROS dependency.</description>
+  <maintainer email="dev@tractor-coop.invalid">tractor_coop developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>tractor_coop_core</depend>
+  <!-- Debian: liblcm-dev, liblcm-bin (lcm-gen), libglib2.0-dev (lcm.pc requires glib-2.0) -->
+  <depend>lcm</depend>
+  <depend>libsodium-dev</depend>
+  <test_depend>gtest</test_depend>
+  <test_depend>benchmark</test_depend>
+</package>

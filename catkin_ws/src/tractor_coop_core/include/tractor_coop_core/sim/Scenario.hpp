@@ -1,0 +1,85 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "tractor_coop_core/common/YamlRead.hpp"
+#include "tractor_coop_core/coop/FormationController.hpp"
+#include "tractor_coop_core/coop/TurningCooperation.hpp"
+#include "tractor_coop_core/planning/Field.hpp"
+#include "tractor_coop_core/safety/TractorFootprint.hpp"
+#include "tractor_coop_core/vehicle/VehicleParams.hpp"
+
+namespace tractor_coop {
+
+/// One tractor as the scenario names it: its config file and what the simulator reads from it.
+struct TractorConfig {
+  std::string id;              ///< "rt1" | "rt2"
+  std::string file;            ///< resolved path of config/tractors/<id>.yaml
+  YAML::Node document;         ///< the whole file, for the sensor and tracker options
+  TractorFootprint footprint;  ///< `footprint:` (safety zone)
+  VehicleParams vehicle;       ///< `type` + `vehicle:`
+};
+
+/// Fixed-step loop settings of the batch simulator.
+struct SimOptions {
+  std::uint64_t seed = 1;       ///< sensor noise seed (rt2 uses seed + 1)
+  double dt = 0.02;             ///< s, plant / follower step
+  double coop_period = 0.1;     ///< s, cooperation cycle (10 Hz, like the server node); multiple of dt
+  double time_limit = 7200.0;   ///< s, a run still going then is a failure
+  double record_period = 0.5;   ///< s, time-series sampling; multiple of dt
+  double moving_speed = 0.05;   ///< m/s, |v| above which a tractor counts as moving (both-moving checks)
+  bool baseline = true;         ///< formation mode: also run the single-tractor plan for E_w
+
+  /// Throws InvalidInput naming "<name>.<field>".
+  void validate(const std::string& name = "sim") const;
+};
+
+/// A complete batch-simulator scenario: field, plan options, tractors, formation and cooperation
+/// options, safety model and loop settings. Read from config/scenarios/*.yaml.
+struct ScenarioOptions {
+  enum class Mode { Formation, Single };
+
+  std::string name;             ///< short name, used in reports
+  std::string description;
+  std::string file;             ///< the scenario file ("" if built in code)
+  Mode mode = Mode::Formation;
+  Field field;
+  YAML::Node plan;              ///< the `plan:` map, read by planning's PlanOptions::fromYaml
+  std::string plan_path = "plan";
+  TractorConfig rt1;
+  TractorConfig rt2;            ///< unused in single mode
+  FormationOptions formation;
+  CooperationOptions cooperation;
+  SimOptions sim;
+
+  /// Checks the parts the simulator owns and re-validates the others' options.
+  void validate() const;
+
+  /// Reads a scenario file. Keys: name, description, mode (formation | single), field (a file whose
+  /// root has `field:`, or an inline field map), plan {...}, tractors {rt1: FILE, rt2: FILE},
+  /// formation {...}, cooperation {...}, sim {...}. Relative file names are tried against the
+  /// scenario's directory first, then against `config_dir` (default: the scenario directory's parent,
+  /// i.e. the repo's config/). Unknown keys are errors.
+  static ScenarioOptions fromFile(const std::string& file, const std::string& config_dir = "");
+  /// The same from an already loaded document; `base_dir` resolves relative names.
+  static ScenarioOptions fromYaml(const YamlReader& r, const std::string& base_dir, const std::string& config_dir);
+
+  /// The same scenario as a single-tractor baseline (rt1 alone, same field and plan options).
+  ScenarioOptions singleBaseline() const;
+};
+
+/// "formation" | "single".
+std::string toString(ScenarioOptions::Mode mode);
+
+/// Resolves `name` (a config file name) against `base_dir`, then `config_dir`; throws InvalidInput
+/// naming `param` when neither holds it.
+std::string resolveConfigPath(const std::string& param, const std::string& name, const std::string& base_dir,
+                              const std::string& config_dir);
+
+/// Reads a tractor config file into a TractorConfig (id from the file must match `id`).
+TractorConfig loadTractorConfig(const std::string& param, const std::string& id, const std::string& file);
+
+}  // namespace tractor_coop

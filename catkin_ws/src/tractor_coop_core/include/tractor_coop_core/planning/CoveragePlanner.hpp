@@ -1,0 +1,89 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tractor_coop_core/common/Pose2.hpp"
+#include "tractor_coop_core/common/YamlRead.hpp"
+#include "tractor_coop_core/planning/Field.hpp"
+#include "tractor_coop_core/planning/PassOrder.hpp"
+#include "tractor_coop_core/planning/Trajectory.hpp"
+#include "tractor_coop_core/planning/TurnPlanner.hpp"
+
+namespace tractor_coop {
+
+/// Planner settings, read from the `planner` config map. Speeds stay in km/h as configured so a
+/// plan written back to YAML reproduces them exactly.
+struct PlanOptions {
+  enum class Order { Adjacent, Skip };
+  enum class TurnChoice { Auto, UTurn9, Forward };
+  Order order = Order::Adjacent;
+  int skip = 1;                        ///< passes skipped per turn for Order::Skip (k of skip-k)
+  TurnChoice turn_type = TurnChoice::Auto;  ///< Auto: Forward where |w| >= 2r, else UTurn9
+  double min_turn_radius = 4.0;        ///< m
+  double work_speed_kmh = 3.0;         ///< on the passes (paper: 3.0 km/h rotary tillage)
+  double turn_speed_kmh = 1.66;        ///< in the headland
+  double lead_in = 2.0;                ///< see TurnOptions, m
+  double settle = 2.0;                 ///< m
+  double back_up = 2.0;                ///< m
+  double longitudinal_spacing = 12.0;  ///< RT2 starts this far behind RT1 (paper Eq. 17: 12 m)
+  double pass_point_spacing = 0.5;     ///< max distance between pass points, m
+  double turn_point_spacing = 0.1;     ///< max distance between turn points, m
+  double boundary_margin = 0.0;        ///< clearance the turn track must keep from the boundary, m
+  bool require_turns_inside = true;    ///< false: plan anyway and report the shortfall
+
+  /// InvalidInput naming "planner.<key>" for a bad value.
+  void validate() const;
+  TurnOptions turnOptions() const;
+  double workSpeed() const { return work_speed_kmh / 3.6; }  ///< m/s
+  double turnSpeed() const { return turn_speed_kmh / 3.6; }  ///< m/s
+
+  /// Reads the `planner` map (every key optional, unknown keys rejected) and validates it.
+  static PlanOptions fromYaml(const YamlReader& planner);
+  YAML::Node toYaml() const;
+};
+
+/// One planned headland turn, for reports and checks.
+struct TurnSummary {
+  std::string tractor_id;
+  int from_swath = -1;
+  int to_swath = -1;
+  TurnType type = TurnType::UTurn9;
+  double spacing = 0.0;          ///< signed lateral spacing w, m
+  double length = 0.0;           ///< m
+  double duration = 0.0;         ///< s at the turn speed
+  double reverse_length = 0.0;   ///< m
+  double max_curvature = 0.0;    ///< max |curvature| over its points, 1/m
+  double required_headland_depth = 0.0;  ///< headland depth this turn needs (with the margin), m
+};
+
+/// A coverage plan: the field, the order of passes, and each tractor's route.
+struct Plan {
+  Field field;
+  PlanOptions options;
+  bool formation = false;  ///< true: two routes rt1, rt2; formation pass p = swaths 2p, 2p+1
+  PassOrder order;         ///< formation passes (formation) or swaths (single)
+  std::vector<TractorRoute> routes;
+  std::vector<Pose2> start_poses;  ///< one per route: where each tractor starts
+  std::vector<TurnSummary> turns;  ///< every turn of every route, in route order
+  double required_headland_depth = 0.0;  ///< max over the turns, m
+
+  const TractorRoute& route(const std::string& tractor_id) const;
+};
+
+/// Two-tractor leader-follower plan (paper Section 3): each formation pass works two adjacent
+/// swaths, RT1 on the high-y one (the side the formation advances to), RT2 beside it, starting
+/// options.longitudinal_spacing behind. The side is the same for every pass, also in skip
+/// orders, so both tractors' turns have the pass jump's width (docs/planning.md explains why).
+/// Needs an even number of swaths. Throws InvalidInput when a turn leaves the field and
+/// require_turns_inside is set, naming the headland depth it needs.
+Plan planFormation(const Field& field, const PlanOptions& options);
+
+/// One tractor ("rt1") works every swath alone, in the configured order over swaths.
+Plan planSingle(const Field& field, const PlanOptions& options);
+
+/// Straight pass points from `from` to `to` (T_F = 0, forward, speed), spacing <= max_spacing.
+std::vector<TrajectoryPoint> passPoints(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double speed,
+                                        double max_spacing);
+
+}  // namespace tractor_coop

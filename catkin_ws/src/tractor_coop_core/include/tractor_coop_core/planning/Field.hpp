@@ -1,0 +1,79 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+#include "tractor_coop_core/common/YamlRead.hpp"
+
+namespace tractor_coop {
+
+/// How a field was defined in config; kept so a plan can be written back exactly as given.
+struct FieldSpec {
+  enum class Shape { Rectangle, Polygon };
+  Shape shape = Shape::Rectangle;
+  // Rectangle: rows along map x, x in [0, row_length + 2 headland_depth], y in [0, width].
+  double row_length = 100.0;  ///< worked row length between the two headlands, m
+  int swath_count = 12;       ///< used when width <= 0
+  double width = 0.0;         ///< field width across the rows, m; <= 0: swath_count * swath_width
+  // Polygon: convex boundary in the map frame (either winding), rows along row_direction.
+  std::vector<Eigen::Vector2d> vertices;
+  double row_direction = 0.0;  ///< rad from map +x
+  // Both shapes.
+  double swath_width = 2.2;     ///< m, one implement width (with overlap)
+  double headland_depth = 7.0;  ///< m, measured along the rows at each end of every row
+};
+
+/// One worked swath: its centre line from `start` to `end` (start -> end points along the row
+/// direction), 0-based `index` counted from the low-y (right-hand, looking along the rows) side.
+struct Swath {
+  int index = 0;
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();
+  Eigen::Vector2d end = Eigen::Vector2d::Zero();
+  double length() const { return (end - start).norm(); }
+};
+
+/// A field: convex boundary, headlands at both row ends and the swaths between them. Built and
+/// validated from a FieldSpec, so every Field that exists has at least one row.
+class Field {
+ public:
+  /// An empty field (no swaths); only useful as a placeholder before assignment.
+  Field() = default;
+
+  /// Validates `spec` and computes the swaths; InvalidInput names the bad parameter ("field.<key>").
+  static Field fromSpec(const FieldSpec& spec);
+  /// Reads the `field` map of a config (type: rectangle | polygon) and builds it.
+  static Field fromYaml(const YamlReader& field);
+  /// The paper's style of field: `swaths` rows of `row_length`, headlands at both ends.
+  static Field rectangle(double row_length, int swaths, double swath_width, double headland_depth);
+
+  const FieldSpec& spec() const { return spec_; }
+  /// Boundary vertices in the map frame, counter-clockwise.
+  const std::vector<Eigen::Vector2d>& boundary() const { return boundary_; }
+  const std::vector<Swath>& swaths() const { return swaths_; }
+  /// Unit vector along the rows (swath start -> end).
+  Eigen::Vector2d rowAxis() const;
+  /// Width across the rows the swaths leave unworked (field width not a multiple of the swath
+  /// width, or strips too short to hold a row once the headlands are taken off), m.
+  double unworkedWidth() const { return unworked_width_; }
+
+  /// True when `p` lies inside the boundary or on it.
+  bool contains(const Eigen::Vector2d& p) const;
+  /// How far `p` lies beyond the boundary measured along the rows (the headland depth missing
+  /// there); <= 0 when inside (minus the slack). +inf when the row line through p misses the field.
+  double overshootAlongRows(const Eigen::Vector2d& p) const;
+
+ private:
+  FieldSpec spec_;
+  std::vector<Eigen::Vector2d> boundary_;
+  std::vector<Swath> swaths_;
+  double unworked_width_ = 0.0;
+};
+
+/// Parses a FieldSpec from the `field` config map without building the field.
+FieldSpec fieldSpecFromYaml(const YamlReader& field);
+/// Writes a FieldSpec as the same `field` map fieldSpecFromYaml reads.
+YAML::Node fieldSpecToYaml(const FieldSpec& spec);
+
+}  // namespace tractor_coop

@@ -1,0 +1,244 @@
+#include "tractor_coop_core/planning/CoveragePlanner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "tractor_coop_core/common/Validate.hpp"
+
+namespace tractor_coop {
+namespace {
+
+std::string orderName(PlanOptions::Order o) { return o == PlanOptions::Order::Adjacent ? "adjacent" : "skip"; }
+
+std::string turnChoiceName(PlanOptions::TurnChoice c) {
+  switch (c) {
+    case PlanOptions::TurnChoice::Auto:
+      return "auto";
+    case PlanOptions::TurnChoice::UTurn9:
+      return "u_turn";
+    case PlanOptions::TurnChoice::Forward:
+      return "forward";
+  }
+  return "auto";
+}
+
+Pose2 poseOf(const TrajectoryPoint& p) { return {p.x, p.y, p.yaw}; }
+
+Plan plan(const Field& field, const PlanOptions& options, bool formation) {
+  options.validate();
+  const auto& swaths = field.swaths();
+  if (swaths.empty()) failInput("field", "<empty>", "has no swaths");
+  const int nSwaths = static_cast<int>(swaths.size());
+  if (formation && nSwaths % 2 != 0) {
+    failInput("field swath count", std::to_string(nSwaths),
+              "a formation plan needs an even number of swaths (each formation pass works two)");
+  }
+  Plan p;
+  p.field = field;
+  p.options = options;
+  p.formation = formation;
+  const int nPasses = formation ? nSwaths / 2 : nSwaths;
+  p.order = options.order == PlanOptions::Order::Adjacent ? adjacentOrder(nPasses) : skipOrder(nPasses, options.skip);
+  const TurnOptions turnOptions = options.turnOptions();
+  const double h = field.spec().headland_depth;
+
+  std::vector<std::string> ids = formation ? std::vector<std::string>{"rt1", "rt2"} : std::vector<std::string>{"rt1"};
+  double worstShortfall = -std::numeric_limits<double>::infinity();
+  std::string worstText;
+  for (std::size_t r = 0; r < ids.size(); ++r) {
+    // RT1 keeps the high-y swath of every formation pass, RT2 the low-y one (docs/planning.md).
+    const int sideOffset = (formation && r == 0) ? 1 : 0;
+    TractorRoute route;
+    route.tractor_id = ids[r];
+    for (std::size_t i = 0; i < p.order.passes.size(); ++i) {
+      const int swath = formation ? 2 * p.order.passes[i] + sideOffset : p.order.passes[i];
+      const Swath& sw = swaths[swath];
+      const bool forward = (i % 2 == 0);  // passes alternate, so every turn is at a pass's far end
+      Segment pass;
+      pass.kind = Segment::Kind::Pass;
+      pass.swath = swath;
+      pass.points = forward ? passPoints(sw.start, sw.end, options.workSpeed(), options.pass_point_spacing)
+                            : passPoints(sw.end, sw.start, options.workSpeed(), options.pass_point_spacing);
+      if (!route.segments.empty()) {
+        const Segment& prev = route.segments.back();
+        const Pose2 exit = poseOf(prev.points.back());
+        const Pose2 entry = poseOf(pass.points.front());
+        const double w = -std::sin(exit.yaw) * (entry.x - exit.x) + std::cos(exit.yaw) * (entry.y - exit.y);
+        TurnType type = autoTurnType(w, turnOptions);
+        if (options.turn_type == PlanOptions::TurnChoice::UTurn9) type = TurnType::UTurn9;
+        if (options.turn_type == PlanOptions::TurnChoice::Forward) type = TurnType::Forward;
+        TurnTrajectory t = planTurn(type, exit, entry, turnOptions);
+        Segment turn;
+        turn.kind = Segment::Kind::Turn;
+        turn.swath = prev.swath;
+        turn.next_swath = swath;
+        turn.points = t.points;
+
+        TurnSummary ts;
+        ts.tractor_id = route.tractor_id;
+        ts.from_swath = prev.swath;
+        ts.to_swath = swath;
+        ts.type = t.type;
+        ts.spacing = t.spacing;
+        ts.length = t.length();
+        ts.duration = t.duration(options.turnSpeed());
+        ts.reverse_length = t.reverse_length;
+        double overshoot = -std::numeric_limits<double>::infinity();
+        for (const auto& pt : t.points) {
+          ts.max_curvature = std::max(ts.max_curvature, std::abs(pt.curvature));
+          overshoot = std::max(overshoot, field.overshootAlongRows({pt.x, pt.y}) + options.boundary_margin);
+        }
+        ts.required_headland_depth = h + overshoot;
+        if (overshoot > worstShortfall) {
+          worstShortfall = overshoot;
+          worstText = "the " + turnTypeName(t.type) + " turn of " + route.tractor_id + " from swath index " +
+                      std::to_string(prev.swath) + " to " + std::to_string(swath) + " (w = " +
+                      formatValue(std::round(std::abs(t.spacing) * 1000) / 1000) + " m) needs " +
+                      formatValue(std::round(ts.required_headland_depth * 1000) / 1000) + " m";
+        }
+        p.turns.push_back(ts);
+        route.segments.push_back(std::move(turn));
+      }
+      route.segments.push_back(std::move(pass));
+    }
+    Pose2 start = poseOf(route.segments.front().points.front());
+    if (formation && r == 1) {
+      start.x -= options.longitudinal_spacing * std::cos(start.yaw);
+      start.y -= options.longitudinal_spacing * std::sin(start.yaw);
+    }
+    p.start_poses.push_back(start);
+    p.routes.push_back(std::move(route));
+  }
+  p.required_headland_depth = 0.0;
+  for (const auto& t : p.turns) p.required_headland_depth = std::max(p.required_headland_depth, t.required_headland_depth);
+  if (options.require_turns_inside && worstShortfall > 1e-9) {
+    if (std::isinf(worstShortfall)) {
+      failInput("field.headland_depth", formatValue(h), "cannot help: a turn leaves the field sideways (" + worstText + ")");
+    }
+    failInput("field.headland_depth", formatValue(h),
+              "is too shallow: " + worstText +
+                  (options.boundary_margin > 0 ? " (with planner.boundary_margin = " + formatValue(options.boundary_margin) + ")"
+                                               : ""));
+  }
+  return p;
+}
+
+}  // namespace
+
+std::vector<TrajectoryPoint> passPoints(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double speed,
+                                        double max_spacing) {
+  const double len = (to - from).norm();
+  const int steps = std::max(1, static_cast<int>(std::ceil(len / max_spacing - 1e-9)));
+  const double yaw = std::atan2(to.y() - from.y(), to.x() - from.x());
+  std::vector<TrajectoryPoint> pts;
+  pts.reserve(steps + 1);
+  for (int k = 0; k <= steps; ++k) {
+    const double f = static_cast<double>(k) / steps;
+    const Eigen::Vector2d q = from + f * (to - from);
+    TrajectoryPoint pt;
+    pt.x = q.x();
+    pt.y = q.y();
+    pt.yaw = yaw;
+    pt.s = f * len;
+    pt.turn_state = kWorking;
+    pt.direction = Direction::Forward;
+    pt.speed = speed;
+    pts.push_back(pt);
+  }
+  return pts;
+}
+
+void PlanOptions::validate() const {
+  if (order == Order::Skip && (skip < 0 || skip > 50)) failInput("planner.skip", std::to_string(skip), "must be in [0, 50]");
+  requirePositive("planner.min_turn_radius", min_turn_radius);
+  requirePositive("planner.work_speed_kmh", work_speed_kmh);
+  requirePositive("planner.turn_speed_kmh", turn_speed_kmh);
+  requireNonNegative("planner.longitudinal_spacing", longitudinal_spacing);
+  requirePositive("planner.pass_point_spacing", pass_point_spacing);
+  requirePositive("planner.turn_point_spacing", turn_point_spacing);
+  requireNonNegative("planner.boundary_margin", boundary_margin);
+  turnOptions().validate();
+}
+
+TurnOptions PlanOptions::turnOptions() const {
+  TurnOptions t;
+  t.min_turn_radius = min_turn_radius;
+  t.turn_speed = turnSpeed();
+  t.lead_in = lead_in;
+  t.settle = settle;
+  t.back_up = back_up;
+  t.point_spacing = turn_point_spacing;
+  return t;
+}
+
+PlanOptions PlanOptions::fromYaml(const YamlReader& r) {
+  r.rejectUnknownKeys({"order", "skip", "turn_type", "min_turn_radius", "work_speed_kmh", "turn_speed_kmh", "lead_in",
+                       "settle", "back_up", "longitudinal_spacing", "pass_point_spacing", "turn_point_spacing",
+                       "boundary_margin", "require_turns_inside"});
+  PlanOptions o;
+  const std::string order = r.getString("order", orderName(o.order));
+  if (order == "adjacent") {
+    o.order = Order::Adjacent;
+  } else if (order == "skip") {
+    o.order = Order::Skip;
+  } else {
+    failInput(r.name("order"), order, "must be adjacent or skip");
+  }
+  o.skip = r.getInt("skip", o.skip);
+  const std::string turn = r.getString("turn_type", turnChoiceName(o.turn_type));
+  if (turn == "auto") {
+    o.turn_type = TurnChoice::Auto;
+  } else if (turn == "u_turn") {
+    o.turn_type = TurnChoice::UTurn9;
+  } else if (turn == "forward") {
+    o.turn_type = TurnChoice::Forward;
+  } else {
+    failInput(r.name("turn_type"), turn, "must be auto, u_turn or forward");
+  }
+  o.min_turn_radius = r.getDouble("min_turn_radius", o.min_turn_radius);
+  o.work_speed_kmh = r.getDouble("work_speed_kmh", o.work_speed_kmh);
+  o.turn_speed_kmh = r.getDouble("turn_speed_kmh", o.turn_speed_kmh);
+  o.lead_in = r.getDouble("lead_in", o.lead_in);
+  o.settle = r.getDouble("settle", o.settle);
+  o.back_up = r.getDouble("back_up", o.back_up);
+  o.longitudinal_spacing = r.getDouble("longitudinal_spacing", o.longitudinal_spacing);
+  o.pass_point_spacing = r.getDouble("pass_point_spacing", o.pass_point_spacing);
+  o.turn_point_spacing = r.getDouble("turn_point_spacing", o.turn_point_spacing);
+  o.boundary_margin = r.getDouble("boundary_margin", o.boundary_margin);
+  o.require_turns_inside = r.getBool("require_turns_inside", o.require_turns_inside);
+  o.validate();
+  return o;
+}
+
+YAML::Node PlanOptions::toYaml() const {
+  YAML::Node n;
+  n["order"] = orderName(order);
+  n["skip"] = skip;
+  n["turn_type"] = turnChoiceName(turn_type);
+  n["min_turn_radius"] = formatValue(min_turn_radius);
+  n["work_speed_kmh"] = formatValue(work_speed_kmh);
+  n["turn_speed_kmh"] = formatValue(turn_speed_kmh);
+  n["lead_in"] = formatValue(lead_in);
+  n["settle"] = formatValue(settle);
+  n["back_up"] = formatValue(back_up);
+  n["longitudinal_spacing"] = formatValue(longitudinal_spacing);
+  n["pass_point_spacing"] = formatValue(pass_point_spacing);
+  n["turn_point_spacing"] = formatValue(turn_point_spacing);
+  n["boundary_margin"] = formatValue(boundary_margin);
+  n["require_turns_inside"] = require_turns_inside;
+  return n;
+}
+
+const TractorRoute& Plan::route(const std::string& tractor_id) const {
+  for (const auto& r : routes) {
+    if (r.tractor_id == tractor_id) return r;
+  }
+  failInput("tractor_id", tractor_id, "has no route in this plan");
+}
+
+Plan planFormation(const Field& field, const PlanOptions& options) { return plan(field, options, true); }
+
+Plan planSingle(const Field& field, const PlanOptions& options) { return plan(field, options, false); }
+
+}  // namespace tractor_coop

@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.10)
+project(tractor_coop_can)
+
+# The codec/driver library is plain C++17 on <linux/can.h>; it uses only the core's error type
+# (tractor_coop::InvalidInput) and validation helpers, never ROS.
+find_package(catkin REQUIRED COMPONENTS tractor_coop_core)
+find_package(Threads REQUIRED)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}
+  CATKIN_DEPENDS tractor_coop_core
+)
+
+add_library(${PROJECT_NAME}
+  src/CanFrame.cpp
+  src/J1939Id.cpp
+  src/IsoMessages.cpp
+  src/FrameDecoder.cpp
+  src/SocketCanDriver.cpp
+  src/LoopbackCanBus.cpp
+  src/CandumpLogger.cpp
+  src/FrameListener.cpp
+)
+target_include_directories(${PROJECT_NAME} PUBLIC include)
+target_include_directories(${PROJECT_NAME} SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME} PUBLIC ${catkin_LIBRARIES} Threads::Threads)
+target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)
+set_target_properties(${PROJECT_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+install(TARGETS ${PROJECT_NAME}
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  file(GLOB CAN_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/*_test.cpp)
+  catkin_add_gtest(can_test ${CAN_TESTS})
+  target_link_libraries(can_test ${PROJECT_NAME} gtest_main)
+  target_compile_options(can_test PRIVATE -Wall -Wextra -Werror)
+endif()

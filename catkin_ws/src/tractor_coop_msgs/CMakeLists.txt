@@ -7,6 +7,7 @@ add_message_files(FILES
   TractorState.msg
   CoopCommand.msg
   SafetyStatus.msg
+  SimAck.msg
 )
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 

@@ -5,6 +5,8 @@ find_package(catkin REQUIRED COMPONENTS roscpp tractor_coop_core tractor_coop_ms
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+include_directories(include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 
 catkin_package(
   INCLUDE_DIRS include
@@ -12,9 +14,7 @@ catkin_package(
   CATKIN_DEPENDS roscpp tractor_coop_core tractor_coop_msgs geometry_msgs nav_msgs
 )
 
-add_library(${PROJECT_NAME} src/Params.cpp src/Conversions.cpp)
-target_include_directories(${PROJECT_NAME} PUBLIC include)
-target_include_directories(${PROJECT_NAME} SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+add_library(${PROJECT_NAME} src/Params.cpp src/Conversions.cpp src/SimAcknowledger.cpp)
 target_link_libraries(${PROJECT_NAME} ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME} ${catkin_EXPORTED_TARGETS})
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)

@@ -1,0 +1,88 @@
+#include "tractor_coop_core/vehicle/VehicleParams.hpp"
+
+#include <cmath>
+
+#include "tractor_coop_core/common/Validate.hpp"
+
+namespace tractor_coop {
+
+namespace {
+constexpr double kDegToRad = M_PI / 180.0;
+constexpr double kKmhToMs = 1.0 / 3.6;
+}  // namespace
+
+double VehicleParams::maxPlantCurvature() const { return steer_gain * std::tan(max_steer_angle) / wheelbase; }
+
+void VehicleParams::validate(const std::string& name) const {
+  const std::string p = name.empty() ? "" : name + ".";
+  if (type != "wheel" && type != "half_crawler") failInput(p + "type", type, "must be \"wheel\" or \"half_crawler\"");
+  requirePositive(p + "wheelbase", wheelbase);
+  requirePositive(p + "min_turn_radius", min_turn_radius);
+  requireInRange(p + "max_steer_angle", max_steer_angle, 1e-3, 1.2);  // 1.2 rad ~ 69 deg: beyond any tractor
+  requirePositive(p + "max_steer_rate", max_steer_rate);
+  requireInRange(p + "steer_gain", steer_gain, 0.1, 1.5);
+  requirePositive(p + "speed_time_constant", speed_time_constant);
+  requireNonNegative(p + "dead_time", dead_time);
+  requirePositive(p + "max_speed", max_speed);
+  requirePositive(p + "max_accel", max_accel);
+  requirePositive(p + "max_decel", max_decel);
+  requirePositive(p + "work_speed", work_speed);
+  requirePositive(p + "robot_max_speed", robot_max_speed);
+  if (robot_max_speed > max_speed) {
+    failInput(p + "robot_max_speed", formatValue(robot_max_speed),
+              "must not exceed max_speed = " + formatValue(max_speed));
+  }
+  if (work_speed > robot_max_speed) {
+    failInput(p + "work_speed", formatValue(work_speed),
+              "must not exceed robot_max_speed = " + formatValue(robot_max_speed));
+  }
+  // The planner turns at min_turn_radius; the steering must reach it (with margin left for feedback).
+  const double plant_radius = 1.0 / maxPlantCurvature();
+  if (plant_radius > min_turn_radius) {
+    failInput(p + "min_turn_radius", formatValue(min_turn_radius),
+              "is tighter than the steering allows (wheelbase / (steer_gain * tan(max_steer_angle)) = " +
+                  formatValue(plant_radius) + " m)");
+  }
+}
+
+VehicleParams VehicleParams::fromYaml(const YamlReader& tractor) {
+  VehicleParams v;
+  v.type = tractor.getString("type");
+  if (v.type != "wheel" && v.type != "half_crawler") {
+    failInput(tractor.name("type"), v.type, "must be \"wheel\" or \"half_crawler\"");
+  }
+  const YamlReader r = tractor.child("vehicle");
+  r.rejectUnknownKeys({"wheelbase", "min_turn_radius", "max_steer_angle_deg", "max_steer_rate_deg", "steer_gain",
+                       "speed_time_constant", "dead_time", "max_speed_kmh", "max_accel", "max_decel",
+                       "work_speed_kmh", "robot_max_speed_kmh"});
+  // Range checks on the raw keys so a message names the key and the value as written in the file.
+  auto positive = [&r](const char* key) { return requirePositive(r.name(key), r.getDouble(key)); };
+  v.wheelbase = positive("wheelbase");
+  v.min_turn_radius = positive("min_turn_radius");
+  v.max_steer_angle =
+      requireInRange(r.name("max_steer_angle_deg"), r.getDouble("max_steer_angle_deg"), 0.1, 65.0) * kDegToRad;
+  v.max_steer_rate = positive("max_steer_rate_deg") * kDegToRad;
+  v.steer_gain = requireInRange(r.name("steer_gain"), r.getDouble("steer_gain", 1.0), 0.1, 1.5);
+  v.speed_time_constant = positive("speed_time_constant");
+  v.dead_time = requireNonNegative(r.name("dead_time"), r.getDouble("dead_time"));
+  const double max_kmh = positive("max_speed_kmh");
+  v.max_accel = positive("max_accel");
+  v.max_decel = positive("max_decel");
+  const double work_kmh = positive("work_speed_kmh");
+  const double robot_kmh = positive("robot_max_speed_kmh");
+  if (robot_kmh > max_kmh) {
+    failInput(r.name("robot_max_speed_kmh"), formatValue(robot_kmh),
+              "must not exceed max_speed_kmh = " + formatValue(max_kmh));
+  }
+  if (work_kmh > robot_kmh) {
+    failInput(r.name("work_speed_kmh"), formatValue(work_kmh),
+              "must not exceed robot_max_speed_kmh = " + formatValue(robot_kmh));
+  }
+  v.max_speed = max_kmh * kKmhToMs;
+  v.work_speed = work_kmh * kKmhToMs;
+  v.robot_max_speed = robot_kmh * kKmhToMs;
+  v.validate(r.path());  // cross-field check: the steering limit must reach min_turn_radius
+  return v;
+}
+
+}  // namespace tractor_coop

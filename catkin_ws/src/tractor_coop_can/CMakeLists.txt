@@ -18,19 +18,20 @@ catkin_package(
   CATKIN_DEPENDS tractor_coop_core
 )
 
+include_directories(include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
+
 add_library(${PROJECT_NAME}
   src/CanFrame.cpp
-  src/J1939Id.cpp
-  src/IsoMessages.cpp
-  src/FrameDecoder.cpp
-  src/SocketCanDriver.cpp
-  src/LoopbackCanBus.cpp
   src/CandumpLogger.cpp
+  src/FrameDecoder.cpp
   src/FrameListener.cpp
+  src/IsoMessages.cpp
+  src/J1939Id.cpp
+  src/LoopbackCanBus.cpp
+  src/SocketCanDriver.cpp
 )
-target_include_directories(${PROJECT_NAME} PUBLIC include)
-target_include_directories(${PROJECT_NAME} SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME} PUBLIC ${catkin_LIBRARIES} Threads::Threads)
+target_link_libraries(${PROJECT_NAME} ${catkin_LIBRARIES} Threads::Threads)
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)
 set_target_properties(${PROJECT_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -1,0 +1,51 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "tractor_coop_core/common/Pose2.hpp"
+#include "tractor_coop_core/planning/Trajectory.hpp"
+
+namespace tractor_coop {
+
+/// What the cooperation layer knows about one tractor at one instant (from its navigator and route
+/// follower, possibly over the radio link). Plain values, so the batch simulator and the ROS
+/// cooperation server fill it the same way.
+///
+/// Pass contract: pass_index, pass_start and pass_end describe the pass being worked while
+/// turn_state == 0, and the pass the tractor is turning away from while turn_state is 1..9. The
+/// tractor is on its next pass (pass_index + 1, new geometry) only once turn_state is 0 again.
+struct TractorObservation {
+  Pose2 pose;                       ///< base_link in the map frame
+  double speed = 0.0;               ///< signed speed, m/s (< 0 while reversing)
+  int pass_index = 0;               ///< 0-based ordinal of the pass in this tractor's own route
+  TurnState turn_state = kWorking;  ///< T_F: 0 working, 1..9 headland turn states
+  bool route_done = false;          ///< the follower finished its last pass
+  Eigen::Vector2d pass_start{0.0, 0.0};  ///< (x0, y0) of the pass, map frame
+  Eigen::Vector2d pass_end{1.0, 0.0};    ///< (x0', y0') of the pass, map frame
+
+  bool turning() const { return turn_state != kWorking; }
+  /// Throws InvalidInput naming "<name>.<field>" for non-finite values, T_F outside 0..9, a negative
+  /// pass index or a pass shorter than 1 mm.
+  void validate(const std::string& name) const;
+};
+
+/// What the cooperation layer tells one tractor's route follower each cycle.
+struct CooperationCommand {
+  /// Hold still (brake to standstill) until a later command clears it.
+  bool stop = false;
+  /// Formation control: replaces the plan's work speed, m/s (>= 0). Empty: drive the plan's speed.
+  std::optional<double> speed_setpoint;
+  /// Upper bound on the speed magnitude, m/s (the robot speed limit, 3.5 km/h in the paper).
+  double speed_limit = std::numeric_limits<double>::infinity();
+  /// Abandon the reverse leg T_F 7 and continue with T_F 8 (deadlock avoidance). Sent in one cycle
+  /// only per turn: the follower must act on it only while it is in T_F 7.
+  bool skip_turn_step = false;
+  /// Why stop is set ("" otherwise), for logs and the operator.
+  std::string wait_reason;
+};
+
+}  // namespace tractor_coop

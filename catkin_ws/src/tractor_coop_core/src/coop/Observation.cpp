@@ -1,0 +1,24 @@
+#include "tractor_coop_core/coop/Observation.hpp"
+
+#include "tractor_coop_core/common/Validate.hpp"
+
+namespace tractor_coop {
+
+void TractorObservation::validate(const std::string& name) const {
+  requireFinite(name + ".pose.x", pose.x);
+  requireFinite(name + ".pose.y", pose.y);
+  requireFinite(name + ".pose.yaw", pose.yaw);
+  requireFinite(name + ".speed", speed);
+  if (pass_index < 0) failInput(name + ".pass_index", std::to_string(pass_index), "must be >= 0");
+  if (turn_state < 0 || turn_state > 9) {
+    failInput(name + ".turn_state", std::to_string(turn_state), "must be 0 (working) or a turn state 1..9");
+  }
+  requireFinite(name + ".pass_start.x", pass_start.x());
+  requireFinite(name + ".pass_start.y", pass_start.y());
+  requireFinite(name + ".pass_end.x", pass_end.x());
+  requireFinite(name + ".pass_end.y", pass_end.y());
+  const double length = (pass_end - pass_start).norm();
+  if (!(length >= 1e-3)) failInput(name + ".pass length", formatValue(length), "must be >= 0.001 m");
+}
+
+}  // namespace tractor_coop

@@ -1,0 +1,230 @@
+#include "tractor_coop_core/coop/TurningCooperation.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "tractor_coop_core/common/Validate.hpp"
+
+namespace tractor_coop {
+
+namespace {
+
+// Position along a tractor's route: 2k while working on pass k, 2k + 1 while turning away from it.
+int routeProgress(const TractorObservation& o) { return 2 * o.pass_index + (o.turning() ? 1 : 0); }
+
+void addReason(std::string& reasons, const std::string& reason) {
+  reasons += reasons.empty() ? reason : "; " + reason;
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(3);
+  s << std::fixed << v;
+  return s.str();
+}
+
+}  // namespace
+
+std::string toString(CoopStep step) {
+  switch (step) {
+    case CoopStep::Formation: return "formation";
+    case CoopStep::RT1Turning: return "step1_rt1_turning";
+    case CoopStep::TurningTogether: return "step2_turning_together";
+    case CoopStep::RT2Turning: return "step3_rt2_turning";
+    case CoopStep::FormationResumed: return "step4_formation_resumed";
+    case CoopStep::Solo: return "solo";
+    case CoopStep::Done: return "done";
+  }
+  return "unknown";
+}
+
+double CooperationOptions::zoneLimit() const {
+  return model == SafetyModel::Circle ? zone_limit_circle : zone_limit_rectangle;
+}
+
+void CooperationOptions::validate(const std::string& name) const {
+  requireFinite(name + ".zone_limit_rectangle", zone_limit_rectangle);
+  requireFinite(name + ".zone_limit_circle", zone_limit_circle);
+  // A rectangle distance is never negative, so a negative limit would never stop anything.
+  requireNonNegative(name + ".zone_limit_rectangle", zone_limit_rectangle);
+  requireNonNegative(name + ".zone_hysteresis", zone_hysteresis);
+  requireFinite(name + ".rt2_d2_limit", rt2_d2_limit);
+  requirePositive(name + ".rt1_wait_limit", rt1_wait_limit);
+  requireInRange(name + ".parallel_tolerance", parallel_tolerance, 0.0, 1.5707963267948966);
+  deadlock.validate(name + ".deadlock");
+}
+
+CooperationOptions CooperationOptions::fromYaml(const YamlReader& r, double set_spacing) {
+  r.rejectUnknownKeys({"safety_model", "zone_limit_rectangle", "zone_limit_circle", "zone_hysteresis", "rt2_d2_limit",
+                       "rt1_wait_limit", "release_rt1_wait_on_zone_block", "parallel_tolerance", "deadlock"});
+  CooperationOptions o;
+  if (r.has("safety_model")) o.model = parseSafetyModel(r.getString("safety_model"), r.name("safety_model"));
+  o.zone_limit_rectangle = r.getDouble("zone_limit_rectangle", o.zone_limit_rectangle);
+  o.zone_limit_circle = r.getDouble("zone_limit_circle", o.zone_limit_circle);
+  o.zone_hysteresis = r.getDouble("zone_hysteresis", o.zone_hysteresis);
+  o.rt2_d2_limit = r.getDouble("rt2_d2_limit", o.rt2_d2_limit);
+  o.rt1_wait_limit = r.getDouble("rt1_wait_limit", set_spacing);
+  o.release_rt1_wait_on_zone_block = r.getBool("release_rt1_wait_on_zone_block", o.release_rt1_wait_on_zone_block);
+  o.parallel_tolerance = r.getDouble("parallel_tolerance", o.parallel_tolerance);
+  if (r.has("deadlock")) o.deadlock = DeadlockOptions::fromYaml(r.child("deadlock"));
+  o.validate(r.path());
+  return o;
+}
+
+TurningCooperation::TurningCooperation(const CooperationOptions& options, const FormationOptions& formation,
+                                       const TractorFootprint& rt1, const TractorFootprint& rt2)
+    : options_(options), fp1_(rt1), fp2_(rt2), formation_(formation), deadlock_(options.deadlock) {
+  options_.validate("cooperation");
+  fp1_.validate("rt1.footprint");
+  fp2_.validate("rt2.footprint");
+}
+
+CooperationOutput TurningCooperation::step(double dt, const TractorObservation& rt1, const TractorObservation& rt2) {
+  requirePositive("dt", dt);
+  rt1.validate("rt1");
+  rt2.validate("rt2");
+
+  CooperationOutput out;
+  CooperationStatus& st = out.status;
+  const double v_max = formation_.options().v_max;
+  out.rt1.speed_limit = v_max;
+  out.rt2.speed_limit = v_max;
+
+  const double limit = options_.zoneLimit();
+  st.zone_limit = limit;
+  st.zone_distance = zoneDistance(options_.model, rt1.pose, fp1_, rt2.pose, fp2_);
+  st.robot_distance = (rt1.pose.position() - rt2.pose.position()).norm();
+  st.geometry = formationGeometry(rt1.pass_start, rt1.pass_end, rt1.pose.position(), rt2.pose.position());
+  const bool zone_too_close = st.zone_distance < limit;
+
+  bool stop1 = false;
+  bool stop2 = false;
+  std::string why1, why2;
+
+  if (rt1.route_done) {
+    stop1 = true;
+    addReason(why1, "route done");
+  }
+  if (rt2.route_done) {
+    stop2 = true;
+    addReason(why2, "route done");
+  }
+
+  // Stop-and-wait on the zone distance (steps 1-3 and any time): RT2 yields, with hysteresis so it
+  // does not chatter at the limit.
+  if (!rt2.route_done) {
+    rt2_zone_hold_ = rt2_zone_hold_ ? st.zone_distance <= limit + options_.zone_hysteresis : zone_too_close;
+  } else {
+    rt2_zone_hold_ = false;
+  }
+  if (rt2_zone_hold_) {
+    stop2 = true;
+    st.rt2_held_by_zone = true;
+    addReason(why2, "zone distance " + fmt(st.zone_distance) + " m below " + fmt(limit) + " m (" +
+                        toString(options_.model) + ")");
+  }
+
+  bool formation_now = false;
+  if (rt1.route_done && rt2.route_done) {
+    st.step = CoopStep::Done;
+  } else if (rt1.route_done || rt2.route_done) {
+    st.step = CoopStep::Solo;  // the other one drives its plan; only the zone rule applies
+  } else {
+    const int p1 = routeProgress(rt1);
+    const int p2 = routeProgress(rt2);
+    const bool same_pass = rt1.pass_index == rt2.pass_index;
+
+    if (p2 > p1) {
+      // RT2 must trail: it waits until the leader is ahead again.
+      st.step = CoopStep::Solo;
+      stop2 = true;
+      addReason(why2, "RT2 ahead of the leader RT1");
+    } else if (same_pass && !rt1.turning() && !rt2.turning()) {
+      st.step = rt1.pass_index == 0 ? CoopStep::Formation : CoopStep::FormationResumed;
+      const Eigen::Vector2d u1 = (rt1.pass_end - rt1.pass_start).normalized();
+      const Eigen::Vector2d u2 = (rt2.pass_end - rt2.pass_start).normalized();
+      formation_now = u1.dot(u2) >= std::cos(options_.parallel_tolerance);
+    } else if (same_pass) {
+      st.step = rt1.turn_state < 4 ? CoopStep::RT1Turning : CoopStep::TurningTogether;
+    } else if (rt1.pass_index == rt2.pass_index + 1 && !rt1.turning()) {
+      st.step = CoopStep::RT2Turning;
+      // Step 3: RT1 on its next pass waits at d3 - d1 > limit until RT2 is on its next pass too.
+      const double progress = st.geometry.rt1_progress;
+      if (progress > options_.rt1_wait_limit) {
+        if (options_.release_rt1_wait_on_zone_block && st.rt2_held_by_zone) {
+          st.rt1_wait_released = true;  // RT2 waits for RT1 to clear: RT1 waiting too would deadlock
+        } else {
+          stop1 = true;
+          addReason(why1, "step 3: d3 - d1 = " + fmt(progress) + " m beyond " + fmt(options_.rt1_wait_limit) +
+                              " m, waiting for RT2 to finish its turn");
+        }
+      }
+    } else {
+      st.step = CoopStep::RT2Turning;
+      stop1 = true;
+      addReason(why1, "RT1 more than one pass ahead of RT2");
+    }
+
+    // Step 1: RT2 stops near its pass end while RT1 is still on (or just leaving) the same pass,
+    // i.e. T_F < 4, the part of RT1's turn that may reverse towards RT2 (T_F 3).
+    if (same_pass && rt1.turn_state < 4) {
+      const double d2 = signedDistanceToPassEnd(rt2.pass_start, rt2.pass_end, rt2.pose.position());
+      if (d2 < options_.rt2_d2_limit) {
+        stop2 = true;
+        addReason(why2, "step 1: d2 = " + fmt(d2) + " m below " + fmt(options_.rt2_d2_limit) + " m while RT1 T_F = " +
+                            std::to_string(rt1.turn_state) + " < 4");
+      }
+    }
+
+    // Deadlock avoidance: RT2 already waiting, RT1 reversing to E (T_F 7) and the zones too close:
+    // RT1 abandons the reverse leg and goes on with T_F 8. Once per turn.
+    if (rt1.turn_state == 7 && rt2_was_stopped_ && zone_too_close && skip_issued_for_pass_ != rt1.pass_index) {
+      out.rt1.skip_turn_step = true;
+      st.skip_issued = true;
+      skip_issued_for_pass_ = rt1.pass_index;
+    }
+  }
+
+  // Formation control only while both drive: a stop would otherwise wind the controller up.
+  formation_now = formation_now && !stop1 && !stop2;
+  if (formation_now) {
+    if (!formation_was_active_) formation_.reset();
+    st.formation = formation_.step(dt, st.geometry.longitudinal);
+    out.rt1.speed_setpoint = st.formation.v1;
+    out.rt2.speed_setpoint = st.formation.v2;
+  }
+  st.formation_active = formation_now;
+  formation_was_active_ = formation_now;
+
+  out.rt1.stop = stop1;
+  out.rt2.stop = stop2;
+  out.rt1.wait_reason = why1;
+  out.rt2.wait_reason = why2;
+  rt2_was_stopped_ = stop2;
+
+  // Deadlock detector: neither tractor moved for the timeout -> fail loudly.
+  const bool dead = deadlock_.update(dt, rt1.pose.position(), rt2.pose.position(), rt1.route_done, rt2.route_done);
+  st.still_time = deadlock_.stillTime();
+  if (dead) {
+    st.deadlocked = true;
+    std::string msg = "deadlock: neither tractor moved more than " + fmt(options_.deadlock.move_epsilon) + " m for " +
+                      fmt(deadlock_.stillTime()) + " s (" + toString(st.step) + ", RT1 pass " +
+                      std::to_string(rt1.pass_index) + " T_F " + std::to_string(rt1.turn_state) + " at (" +
+                      fmt(rt1.pose.x) + ", " + fmt(rt1.pose.y) + ") waiting: '" + why1 + "', RT2 pass " +
+                      std::to_string(rt2.pass_index) + " T_F " + std::to_string(rt2.turn_state) + " at (" +
+                      fmt(rt2.pose.x) + ", " + fmt(rt2.pose.y) + ") waiting: '" + why2 +
+                      "', zone distance " + fmt(st.zone_distance) + " m)";
+    if (options_.deadlock.throw_on_deadlock) throw DeadlockError(msg);
+    out.rt1.stop = true;
+    out.rt2.stop = true;
+    out.rt1.speed_setpoint.reset();
+    out.rt2.speed_setpoint.reset();
+    addReason(out.rt1.wait_reason, msg);
+    addReason(out.rt2.wait_reason, msg);
+  }
+  st.rt1_wait_reason = out.rt1.wait_reason;
+  st.rt2_wait_reason = out.rt2.wait_reason;
+  return out;
+}
+
+}  // namespace tractor_coop

@@ -1,0 +1,354 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "tractor_coop_core/common/Validate.hpp"
+#include "tractor_coop_core/common/YamlRead.hpp"
+#include "tractor_coop_core/coop/TurningCooperation.hpp"
+
+using namespace tractor_coop;
+using Eigen::Vector2d;
+
+namespace {
+
+const TractorFootprint kRT1{2.3, 3.0, 2.7};  // the paper's tractors
+const TractorFootprint kRT2{2.3, 3.3, 2.4};
+const double kVset = 3.0 / 3.6;
+const double kVmax = 3.5 / 3.6;
+const double kPi = 3.141592653589793;
+
+// Paper field: 2.2 m swaths, 100 m rows; formation pass p covers swaths 2p (RT2) and 2p + 1 (RT1).
+struct PassLine {
+  Vector2d start, end;
+};
+PassLine rt1Pass(int p, double y_step = 4.4) {
+  const double y = 3.3 + p * y_step;
+  return p % 2 == 0 ? PassLine{{0, y}, {100, y}} : PassLine{{100, y}, {0, y}};
+}
+PassLine rt2Pass(int p, double y_step = 4.4) {
+  const double y = 1.1 + p * y_step;
+  return p % 2 == 0 ? PassLine{{0, y}, {100, y}} : PassLine{{100, y}, {0, y}};
+}
+
+TractorObservation obs(const Pose2& pose, int pass, TurnState tf, const PassLine& line) {
+  TractorObservation o;
+  o.pose = pose;
+  o.pass_index = pass;
+  o.turn_state = tf;
+  o.pass_start = line.start;
+  o.pass_end = line.end;
+  o.speed = 0.5;
+  return o;
+}
+
+CooperationOptions coopOptions(SafetyModel model) {
+  CooperationOptions o;
+  o.model = model;
+  return o;
+}
+
+FormationOptions pOnly() {
+  FormationOptions f;
+  f.ki = 0.0;
+  f.kd = 0.0;
+  return f;  // kp = 0.1
+}
+
+// Centre gap between two same-heading tractors in line, RT1 ahead, for a wanted zone distance.
+double centreGapFor(SafetyModel model, double zone_distance) {
+  if (model == SafetyModel::Rectangle) return zone_distance + kRT1.l_rear + kRT2.l_front;  // rear to front
+  const double r1 = std::sqrt(1.15 * 1.15 + 3.0 * 3.0);  // Eq. 1
+  const double r2 = std::sqrt(1.15 * 1.15 + 3.3 * 3.3);
+  return zone_distance + r1 + r2;  // Eq. 2
+}
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST(TurningCooperation, FormationControlOnFirstPassAndStep4OnLaterPass) {
+  TurningCooperation coop(coopOptions(SafetyModel::Rectangle), pOnly(), kRT1, kRT2);
+  // Pass 0 along +x, RT2 14 m behind: e = -2, temp = -0.2.
+  CooperationOutput out = coop.step(0.1, obs({60, 3.3, 0}, 0, 0, rt1Pass(0)), obs({46, 1.1, 0}, 0, 0, rt2Pass(0)));
+  EXPECT_EQ(out.status.step, CoopStep::Formation);
+  ASSERT_TRUE(out.status.formation_active);
+  ASSERT_TRUE(out.rt1.speed_setpoint && out.rt2.speed_setpoint);
+  EXPECT_NEAR(*out.rt1.speed_setpoint, kVset - 0.1, 1e-12);
+  EXPECT_NEAR(*out.rt2.speed_setpoint, kVset + 0.1, 1e-12);
+  EXPECT_FALSE(out.rt1.stop || out.rt2.stop);
+  EXPECT_DOUBLE_EQ(out.rt1.speed_limit, kVmax);
+  EXPECT_NEAR(out.status.geometry.longitudinal, 14.0, 1e-12);
+
+  // Pass 1 runs along -x: spacing is measured along RT1's pass direction, RT2 10 m behind.
+  out = coop.step(0.1, obs({40, 7.7, kPi}, 1, 0, rt1Pass(1)), obs({50, 5.5, kPi}, 1, 0, rt2Pass(1)));
+  EXPECT_EQ(out.status.step, CoopStep::FormationResumed);
+  ASSERT_TRUE(out.status.formation_active);
+  EXPECT_NEAR(out.status.geometry.longitudinal, 10.0, 1e-12);
+  EXPECT_NEAR(*out.rt1.speed_setpoint, kVset + 0.1, 1e-12);
+  EXPECT_NEAR(*out.rt2.speed_setpoint, kVset - 0.1, 1e-12);
+}
+
+class ByModel : public ::testing::TestWithParam<SafetyModel> {};
+
+TEST_P(ByModel, Step1RT2StopsAtD2LimitWhileRT1TurnStateBelow4) {
+  TurningCooperation coop(coopOptions(GetParam()), pOnly(), kRT1, kRT2);
+  const Pose2 rt1_in_headland{106, 8, kPi / 2};
+  // d2 = 2.5 m: RT2 keeps working.
+  CooperationOutput out =
+      coop.step(0.1, obs(rt1_in_headland, 0, 2, rt1Pass(0)), obs({97.5, 1.1, 0}, 0, 0, rt2Pass(0)));
+  EXPECT_EQ(out.status.step, CoopStep::RT1Turning);
+  EXPECT_GT(out.status.zone_distance, out.status.zone_limit + 0.1);  // the zone rule is not what acts here
+  EXPECT_FALSE(out.rt2.stop);
+  EXPECT_FALSE(out.status.formation_active);
+  EXPECT_FALSE(out.rt2.speed_setpoint.has_value());  // formation suspended: plan speed
+
+  for (TurnState tf : {1, 2, 3}) {  // d2 = 1.5 m < 2 m and T_F < 4: RT2 waits
+    out = coop.step(0.1, obs(rt1_in_headland, 0, tf, rt1Pass(0)), obs({98.5, 1.1, 0}, 0, 0, rt2Pass(0)));
+    EXPECT_TRUE(out.rt2.stop) << "T_F " << tf;
+    EXPECT_TRUE(contains(out.rt2.wait_reason, "step 1: d2 = 1.500 m below 2.000 m")) << out.rt2.wait_reason;
+    EXPECT_FALSE(out.rt1.stop);
+  }
+  // RT1 reaches T_F 4: RT2 continues (step 2).
+  out = coop.step(0.1, obs(rt1_in_headland, 0, 4, rt1Pass(0)), obs({98.5, 1.1, 0}, 0, 0, rt2Pass(0)));
+  EXPECT_EQ(out.status.step, CoopStep::TurningTogether);
+  EXPECT_FALSE(out.rt2.stop) << out.rt2.wait_reason;
+}
+
+TEST_P(ByModel, Step2RT2StopsAndWaitsWhileZonesTooClose) {
+  const SafetyModel model = GetParam();
+  TurningCooperation coop(coopOptions(model), pOnly(), kRT1, kRT2);
+  const double limit = coop.options().zoneLimit();
+  EXPECT_DOUBLE_EQ(limit, model == SafetyModel::Rectangle ? 0.5 : 0.0);
+  auto cycle = [&](double zone) {
+    const double x2 = 150.0 - centreGapFor(model, zone);
+    return coop.step(0.1, obs({150, 20, 0}, 0, 5, rt1Pass(0)), obs({x2, 20, 0}, 0, 1, rt2Pass(0)));
+  };
+  CooperationOutput out = cycle(limit + 0.05);  // just above the limit: go
+  EXPECT_EQ(out.status.step, CoopStep::TurningTogether);
+  EXPECT_NEAR(out.status.zone_distance, limit + 0.05, 1e-9);
+  EXPECT_FALSE(out.rt2.stop);
+
+  out = cycle(limit - 0.2);  // too close: RT2 stops, RT1 goes on
+  EXPECT_NEAR(out.status.zone_distance, limit - 0.2, 1e-9);
+  EXPECT_TRUE(out.rt2.stop);
+  EXPECT_TRUE(out.status.rt2_held_by_zone);
+  EXPECT_TRUE(contains(out.rt2.wait_reason, "zone distance")) << out.rt2.wait_reason;
+  EXPECT_FALSE(out.rt1.stop);
+
+  out = cycle(limit + 0.05);  // waiting RT2 resumes only above limit + hysteresis (0.1 m)
+  EXPECT_TRUE(out.rt2.stop);
+  out = cycle(limit + 0.15);
+  EXPECT_FALSE(out.rt2.stop);
+  EXPECT_FALSE(out.status.rt2_held_by_zone);
+}
+
+TEST_P(ByModel, DeadlockAvoidanceRT1SkipsReverseLegWhenRT2WaitsAndZonesTooClose) {
+  const SafetyModel model = GetParam();
+  TurningCooperation coop(coopOptions(model), pOnly(), kRT1, kRT2);
+  const double limit = coop.options().zoneLimit();
+  auto cycle = [&](int pass, TurnState tf, double zone) {
+    const double x2 = 150.0 - centreGapFor(model, zone);
+    return coop.step(0.1, obs({150, 20, 0}, pass, tf, rt1Pass(pass)), obs({x2, 20, 0}, pass, 0, rt2Pass(pass)));
+  };
+  // T_F 6 (not the reverse leg): no skip even with RT2 waiting.
+  EXPECT_FALSE(cycle(0, 6, limit - 0.2).rt1.skip_turn_step);
+  EXPECT_FALSE(cycle(0, 6, limit - 0.2).rt1.skip_turn_step);
+  // T_F 7, RT2 already waiting, zones too close: skip 7 -> 8.
+  CooperationOutput out = cycle(0, 7, limit - 0.2);
+  EXPECT_TRUE(out.rt1.skip_turn_step);
+  EXPECT_TRUE(out.status.skip_issued);
+  EXPECT_TRUE(out.rt2.stop);
+  EXPECT_FALSE(out.rt1.stop);
+  // Sent once per turn: the observation may still say T_F 7 for a cycle or two.
+  EXPECT_FALSE(cycle(0, 7, limit - 0.2).rt1.skip_turn_step);
+  // The next turn may skip again.
+  EXPECT_TRUE(cycle(1, 7, limit - 0.2).rt1.skip_turn_step);
+}
+
+TEST_P(ByModel, NoSkipUnlessRT2WasAlreadyWaitingAndZonesTooClose) {
+  const SafetyModel model = GetParam();
+  TurningCooperation coop(coopOptions(model), pOnly(), kRT1, kRT2);
+  const double limit = coop.options().zoneLimit();
+  auto cycle = [&](double zone) {
+    const double x2 = 150.0 - centreGapFor(model, zone);
+    return coop.step(0.1, obs({150, 20, 0}, 0, 7, rt1Pass(0)), obs({x2, 20, 0}, 0, 0, rt2Pass(0)));
+  };
+  // First close cycle: RT2 was not waiting yet; it is told to stop now, RT1 does not skip yet.
+  CooperationOutput out = cycle(limit - 0.2);
+  EXPECT_TRUE(out.rt2.stop);
+  EXPECT_FALSE(out.rt1.skip_turn_step);
+  // Zones clear again (RT2 was waiting): no skip.
+  out = cycle(limit + 1.0);
+  EXPECT_FALSE(out.rt1.skip_turn_step);
+  EXPECT_FALSE(out.rt2.stop);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, ByModel, ::testing::Values(SafetyModel::Rectangle, SafetyModel::Circle),
+                         [](const auto& info) { return toString(info.param); });
+
+// Pass orders: the next formation pass 4.4 m over (adjacent) or 13.2 m over (skip 2 passes).
+class ByOrder : public ::testing::TestWithParam<double> {};
+
+TEST_P(ByOrder, Step3RT1WaitsBeyondLimitUntilRT2TurnedThenStep4) {
+  const double y_step = GetParam();
+  TurningCooperation coop(coopOptions(SafetyModel::Rectangle), pOnly(), kRT1, kRT2);
+  const double y1 = rt1Pass(1, y_step).start.y();
+  const double y2 = rt2Pass(1, y_step).start.y();
+  const TractorObservation rt2_turning = obs({104, 4, kPi / 2}, 0, 5, rt2Pass(0, y_step));
+  // RT1 11 m into its next pass (d3 - d1 = 11 < 12): drives on.
+  CooperationOutput out = coop.step(0.1, obs({89, y1, kPi}, 1, 0, rt1Pass(1, y_step)), rt2_turning);
+  EXPECT_EQ(out.status.step, CoopStep::RT2Turning);
+  EXPECT_NEAR(out.status.geometry.rt1_progress, 11.0, 1e-12);
+  EXPECT_FALSE(out.rt1.stop);
+  EXPECT_FALSE(out.status.formation_active);
+  // 12.5 m: waits.
+  out = coop.step(0.1, obs({87.5, y1, kPi}, 1, 0, rt1Pass(1, y_step)), rt2_turning);
+  EXPECT_TRUE(out.rt1.stop);
+  EXPECT_TRUE(contains(out.rt1.wait_reason, "step 3: d3 - d1 = 12.500 m beyond 12.000 m")) << out.rt1.wait_reason;
+  EXPECT_FALSE(out.rt2.stop) << out.rt2.wait_reason;
+  // RT2 at T_F 9 is still turning: RT1 keeps waiting.
+  out = coop.step(0.1, obs({87.5, y1, kPi}, 1, 0, rt1Pass(1, y_step)),
+                  obs({100, y2, kPi}, 0, 9, rt2Pass(0, y_step)));
+  EXPECT_TRUE(out.rt1.stop);
+  // RT2 on its next pass: step 4, formation control again (12.5 m: e = -0.5).
+  out = coop.step(0.1, obs({87.5, y1, kPi}, 1, 0, rt1Pass(1, y_step)),
+                  obs({100, y2, kPi}, 1, 0, rt2Pass(1, y_step)));
+  EXPECT_EQ(out.status.step, CoopStep::FormationResumed);
+  EXPECT_FALSE(out.rt1.stop || out.rt2.stop);
+  ASSERT_TRUE(out.status.formation_active);
+  EXPECT_NEAR(*out.rt1.speed_setpoint, kVset - 0.025, 1e-12);
+  EXPECT_NEAR(*out.rt2.speed_setpoint, kVset + 0.025, 1e-12);
+}
+
+INSTANTIATE_TEST_SUITE_P(Orders, ByOrder, ::testing::Values(4.4, 13.2),
+                         [](const auto& info) { return info.param < 5 ? "adjacent" : "skip2"; });
+
+TEST(TurningCooperation, Step3WaitIsReleasedWhenRT2IsHeldByTheZoneRule) {
+  // RT2 finishing its turn right behind the waiting RT1: zones overlap, RT2 waits for RT1.
+  const TractorObservation rt1 = obs({87.5, 7.7, kPi}, 1, 0, rt1Pass(1));
+  const TractorObservation rt2 = obs({93, 5.5, kPi}, 0, 6, rt2Pass(0));
+  TurningCooperation coop(coopOptions(SafetyModel::Rectangle), pOnly(), kRT1, kRT2);
+  CooperationOutput out = coop.step(0.1, rt1, rt2);
+  EXPECT_TRUE(out.rt2.stop);
+  EXPECT_TRUE(out.status.rt2_held_by_zone);
+  EXPECT_FALSE(out.rt1.stop);  // it moves on and clears the way
+  EXPECT_TRUE(out.status.rt1_wait_released);
+
+  CooperationOptions strict = coopOptions(SafetyModel::Rectangle);
+  strict.release_rt1_wait_on_zone_block = false;  // the paper's rule as printed
+  TurningCooperation paper(strict, pOnly(), kRT1, kRT2);
+  out = paper.step(0.1, rt1, rt2);
+  EXPECT_TRUE(out.rt1.stop);
+  EXPECT_TRUE(out.rt2.stop);
+}
+
+TEST(TurningCooperation, LeaderTooFarAheadOrFollowerAheadWaits) {
+  TurningCooperation coop(coopOptions(SafetyModel::Rectangle), pOnly(), kRT1, kRT2);
+  // RT1 turning away from pass 1 while RT2 is still on pass 0.
+  CooperationOutput out =
+      coop.step(0.1, obs({-3, 9, kPi}, 1, 2, rt1Pass(1)), obs({60, 1.1, 0}, 0, 0, rt2Pass(0)));
+  EXPECT_TRUE(out.rt1.stop);
+  EXPECT_TRUE(contains(out.rt1.wait_reason, "more than one pass ahead"));
+  // RT2 on pass 1 while RT1 still turns from pass 0.
+  out = coop.step(0.1, obs({106, 8, kPi / 2}, 0, 6, rt1Pass(0)), obs({90, 5.5, kPi}, 1, 0, rt2Pass(1)));
+  EXPECT_EQ(out.status.step, CoopStep::Solo);
+  EXPECT_TRUE(out.rt2.stop);
+  EXPECT_FALSE(out.rt1.stop);
+}
+
+TEST(TurningCooperation, NoFormationControlOnNonParallelPasses) {
+  TurningCooperation coop(coopOptions(SafetyModel::Rectangle), pOnly(), kRT1, kRT2);
+  const PassLine skewed{{0, -20}, {70.7, 50.7}};  // 45 deg off RT1's pass
+  const CooperationOutput out =
+      coop.step(0.1, obs({60, 3.3, 0}, 0, 0, rt1Pass(0)), obs({20, 0, kPi / 4}, 0, 0, skewed));
+  EXPECT_EQ(out.status.step, CoopStep::Formation);
+  EXPECT_FALSE(out.status.formation_active);
+  EXPECT_FALSE(out.rt1.speed_setpoint.has_value());
+}
+
+TEST(TurningCooperation, FinishedTractorsStopAndBothFinishedIsNoDeadlock) {
+  CooperationOptions o = coopOptions(SafetyModel::Rectangle);
+  o.deadlock.timeout = 5.0;
+  TurningCooperation coop(o, pOnly(), kRT1, kRT2);
+  TractorObservation rt1 = obs({100, 3.3, 0}, 5, 0, rt1Pass(0));
+  TractorObservation rt2 = obs({60, 1.1, 0}, 5, 0, rt2Pass(0));
+  rt1.route_done = true;
+  CooperationOutput out = coop.step(0.1, rt1, rt2);
+  EXPECT_EQ(out.status.step, CoopStep::Solo);
+  EXPECT_TRUE(out.rt1.stop);
+  EXPECT_EQ(out.rt1.wait_reason, "route done");
+  EXPECT_FALSE(out.rt2.stop);
+  EXPECT_FALSE(out.rt2.speed_setpoint.has_value());
+  rt2.route_done = true;
+  for (int i = 0; i < 200; ++i) out = coop.step(0.1, rt1, rt2);  // 20 s standing, timeout 5 s
+  EXPECT_EQ(out.status.step, CoopStep::Done);
+  EXPECT_FALSE(out.status.deadlocked);
+}
+
+TEST(TurningCooperation, DeadlockDetectorFailsTheRunLoudly) {
+  // The paper's step 3 as printed, with RT2 held by the zone of the waiting RT1: nobody moves.
+  const TractorObservation rt1 = obs({87.5, 7.7, kPi}, 1, 0, rt1Pass(1));
+  const TractorObservation rt2 = obs({93, 5.5, kPi}, 0, 6, rt2Pass(0));
+  CooperationOptions o = coopOptions(SafetyModel::Rectangle);
+  o.release_rt1_wait_on_zone_block = false;
+  o.deadlock.timeout = 10.0;
+  TurningCooperation coop(o, pOnly(), kRT1, kRT2);
+  // dt = 0.5 s: the first cycle sets the reference, then 19 cycles = 9.5 s: not yet.
+  for (int i = 0; i < 20; ++i) {
+    const CooperationOutput out = coop.step(0.5, rt1, rt2);
+    ASSERT_FALSE(out.status.deadlocked) << i;
+  }
+  try {
+    coop.step(0.5, rt1, rt2);  // 10 s
+    FAIL() << "no DeadlockError";
+  } catch (const DeadlockError& e) {
+    EXPECT_TRUE(contains(e.what(), "deadlock: neither tractor moved more than 0.200 m for 10.000 s")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "step 3")) << e.what();
+  }
+
+  o.deadlock.throw_on_deadlock = false;
+  TurningCooperation reporting(o, pOnly(), kRT1, kRT2);
+  CooperationOutput out;
+  for (int i = 0; i < 21; ++i) out = reporting.step(0.5, rt1, rt2);
+  EXPECT_TRUE(out.status.deadlocked);
+  EXPECT_TRUE(out.rt1.stop && out.rt2.stop);
+  EXPECT_TRUE(contains(out.status.rt1_wait_reason, "deadlock"));
+}
+
+TEST(CooperationOptions, FromYaml) {
+  const CooperationOptions o = CooperationOptions::fromYaml(
+      YamlReader(YAML::Load("{safety_model: circle, zone_limit_circle: 0.2, deadlock: {timeout: 30}}"), "coop"), 14.0);
+  EXPECT_EQ(o.model, SafetyModel::Circle);
+  EXPECT_DOUBLE_EQ(o.zoneLimit(), 0.2);
+  EXPECT_DOUBLE_EQ(o.rt1_wait_limit, 14.0);  // the paper: RT1's limit is the set spacing
+  EXPECT_DOUBLE_EQ(o.rt2_d2_limit, 2.0);
+  EXPECT_DOUBLE_EQ(o.deadlock.timeout, 30.0);
+
+  auto errorOf = [](const std::string& yaml) {
+    try {
+      CooperationOptions::fromYaml(YamlReader(YAML::Load(yaml), "coop"), 12.0);
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("<no error>");
+  };
+  EXPECT_EQ(errorOf("{safety_model: triangle}"), "coop.safety_model = triangle: must be \"circle\" or \"rectangle\"");
+  EXPECT_EQ(errorOf("{zone_limit_rectangle: -0.5}"), "coop.zone_limit_rectangle = -0.5: must be >= 0");
+  EXPECT_EQ(errorOf("{deadlock: {timeout: 0}}"), "coop.deadlock.timeout = 0: must be > 0");
+  EXPECT_EQ(errorOf("{zone_limit: 1}"), "coop.zone_limit = <unknown key>: is not a known parameter (typo?)");
+}
+
+TEST(TurningCooperation, RejectsInvalidObservations) {
+  TurningCooperation coop(coopOptions(SafetyModel::Rectangle), pOnly(), kRT1, kRT2);
+  TractorObservation bad = obs({60, 3.3, 0}, 0, 10, rt1Pass(0));
+  try {
+    coop.step(0.1, bad, obs({46, 1.1, 0}, 0, 0, rt2Pass(0)));
+    FAIL() << "no error";
+  } catch (const InvalidInput& e) {
+    EXPECT_STREQ(e.what(), "rt1.turn_state = 10: must be 0 (working) or a turn state 1..9");
+  }
+  TractorObservation nan_pose = obs({60, NAN, 0}, 0, 0, rt2Pass(0));
+  EXPECT_THROW(coop.step(0.1, obs({60, 3.3, 0}, 0, 0, rt1Pass(0)), nan_pose), InvalidInput);
+  EXPECT_THROW(coop.step(-0.1, obs({60, 3.3, 0}, 0, 0, rt1Pass(0)), obs({46, 1.1, 0}, 0, 0, rt2Pass(0))), InvalidInput);
+}

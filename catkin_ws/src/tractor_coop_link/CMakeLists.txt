@@ -90,6 +90,9 @@ if(CATKIN_ENABLE_TESTING)
     test/watchdog_test.cpp
     test/secure_link_test.cpp)
   target_link_libraries(link_unit_test ${PROJECT_NAME} gtest_main)
+  add_dependencies(link_unit_test tractor_coop_keygen)
+  target_compile_definitions(link_unit_test PRIVATE
+    TRACTOR_COOP_KEYGEN="$<TARGET_FILE:tractor_coop_keygen>")
   target_compile_options(link_unit_test PRIVATE -Wall -Wextra -Werror)
   # Rogue sender over real LCM UDP multicast on this host (ttl=0).
   catkin_add_gtest(link_lcm_test test/rogue_sender_test.cpp)

@@ -50,10 +50,22 @@ double LinkWatchdog::silenceSeconds(std::int64_t now_ns) const {
   return have_heartbeat_ ? (now_ns - last_heartbeat_ns_) * 1e-9 : -1.0;
 }
 
-std::vector<LinkEvent> LinkWatchdog::heartbeat(std::int64_t now_ns, bool peer_hears_us) {
+std::vector<LinkEvent> LinkWatchdog::heartbeat(std::int64_t now_ns, bool peer_hears_us,
+                                               std::int32_t peer_lost_count) {
   std::vector<LinkEvent> events;
   // A heartbeat after a long gap: the gap itself was a loss, even if nobody called update().
   evaluate(now_ns, events);
+  const bool peer_saw_loss = have_peer_lost_count_ && peer_lost_count > peer_lost_count_;
+  have_peer_lost_count_ = true;
+  peer_lost_count_ = peer_lost_count;  // a restarted peer counts from 0 again: no event
+  if (peer_saw_loss && state_ == LinkState::Healthy) {
+    state_ = LinkState::Lost;
+    lost_at_ns_ = now_ns;
+    events.push_back({LinkEvent::Kind::Lost, now_ns,
+                      "link lost: " + peer_id_ + " reported a link loss; commanding stop"});
+  } else if (peer_saw_loss && state_ == LinkState::Recovering) {
+    state_ = ever_healthy_ ? LinkState::Lost : LinkState::Waiting;  // recovery starts over
+  }
   have_heartbeat_ = true;
   last_heartbeat_ns_ = now_ns;
   peer_hears_us_ = peer_hears_us;

@@ -46,10 +46,15 @@ void LoopbackTransport::subscribe(const std::string& channel, Handler handler) {
 void LoopbackTransport::enqueue(const LoopbackBus::Packet& p) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (handlers_.count(p.channel) == 0) return;  // not subscribed: the "network" drops it
+    if (!receiving_ || handlers_.count(p.channel) == 0) return;  // the "network" drops it
     queue_.push_back(p);
   }
   cv_.notify_one();
+}
+
+void LoopbackTransport::setReceiving(bool receiving) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  receiving_ = receiving;
 }
 
 int LoopbackTransport::handle(double timeout_s) {

@@ -131,6 +131,7 @@ void SecureLink::sendHeartbeat(std::int64_t now_ns) {
       hb.echo_boots[i] = i < static_cast<int>(heard.size()) ? heard[i] : 0;
     }
     hb.link_ok = watchdog_.state() == LinkState::Healthy;
+    hb.link_lost_count = static_cast<std::int32_t>(stats_.link_lost_count);
   }
   send(ChannelKind::Heartbeat, encodeLcm(hb));
 }
@@ -286,7 +287,7 @@ void SecureLink::accept(ChannelKind kind, const heartbeat_t& hb, std::int64_t bo
       const bool peer_hears_us =
           hb.since_last_rx_ns >= 0 &&
           hb.since_last_rx_ns <= secondsToNs(options_.watchdog.timeout_s);
-      events = watchdog_.heartbeat(now, peer_hears_us);
+      events = watchdog_.heartbeat(now, peer_hears_us, hb.link_lost_count);
       for (const auto& e : events) {
         if (e.kind == LinkEvent::Kind::Lost) ++stats_.link_lost_count;
       }

@@ -35,8 +35,11 @@ class LinkWatchdog {
  public:
   explicit LinkWatchdog(WatchdogOptions options, std::string peer_id = "peer");
 
-  /// An accepted heartbeat arrived at `now_ns`; `peer_hears_us` is the peer's report.
-  std::vector<LinkEvent> heartbeat(std::int64_t now_ns, bool peer_hears_us);
+  /// An accepted heartbeat arrived at `now_ns`. `peer_hears_us`: the peer has heard us within the
+  /// timeout. `peer_lost_count`: how often the peer declared the link lost; if it went up, the
+  /// peer saw a loss we may have missed (an outage right at the timeout), so we stop as well.
+  std::vector<LinkEvent> heartbeat(std::int64_t now_ns, bool peer_hears_us,
+                                   std::int32_t peer_lost_count = 0);
   /// Re-evaluates at `now_ns` (call often, e.g. every heartbeat period or faster).
   std::vector<LinkEvent> update(std::int64_t now_ns);
 
@@ -62,6 +65,8 @@ class LinkWatchdog {
   std::int64_t healthy_since_ns_ = 0;  // start of the current unbroken healthy stretch
   std::int64_t lost_at_ns_ = 0;
   bool ever_healthy_ = false;
+  bool have_peer_lost_count_ = false;
+  std::int32_t peer_lost_count_ = 0;
 };
 
 }  // namespace tractor_coop

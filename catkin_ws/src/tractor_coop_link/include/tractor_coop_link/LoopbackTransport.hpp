@@ -51,6 +51,10 @@ class LoopbackTransport : public LinkTransport {
   void subscribe(const std::string& channel, Handler handler) override;
   int handle(double timeout_s) override;
 
+  /// false: packets arriving for this transport are lost (a radio that cannot hear), e.g. to
+  /// test a link that works one way only.
+  void setReceiving(bool receiving);
+
  private:
   friend class LoopbackBus;
   void enqueue(const LoopbackBus::Packet& p);  // called by the bus, under the bus lock
@@ -60,6 +64,7 @@ class LoopbackTransport : public LinkTransport {
   std::condition_variable cv_;
   std::multimap<std::string, Handler> handlers_;
   std::deque<LoopbackBus::Packet> queue_;
+  bool receiving_ = true;
 };
 
 }  // namespace tractor_coop

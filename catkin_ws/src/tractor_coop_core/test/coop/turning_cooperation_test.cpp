@@ -10,6 +10,11 @@
 using namespace tractor_coop;
 using Eigen::Vector2d;
 
+namespace tractor_coop {
+// Readable parameter names in gtest output.
+void PrintTo(SafetyModel m, std::ostream* os) { *os << toString(m); }
+}  // namespace tractor_coop
+
 namespace {
 
 const TractorFootprint kRT1{2.3, 3.0, 2.7};  // the paper's tractors

@@ -25,6 +25,11 @@ constexpr std::uint32_t kPgnWheelBasedSpeedDistance = 0xFE48;  ///< 65096, PDU2
 constexpr std::uint32_t kPgnTractorFunctionCommand = 0xFF20;   ///< Proprietary B, ours
 constexpr std::uint32_t kPgnTractorFunctionStatus = 0xFF21;    ///< Proprietary B, ours
 
+/// Source addresses on the tractor bus (our choice; docs/can.md): the tractor ECU and the navigator
+/// (first address of the self-configurable range).
+constexpr std::uint8_t kTractorEcuAddress = 0xF0;
+constexpr std::uint8_t kNavigatorAddress = 0x80;
+
 /// Every message is 8 data bytes (ISO 11783-7 requires DLC 8; unused bytes are 0xFF).
 using Payload = std::array<std::uint8_t, 8>;
 

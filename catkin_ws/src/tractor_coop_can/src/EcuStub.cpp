@@ -1,0 +1,145 @@
+#include "tractor_coop_can/EcuStub.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "tractor_coop_core/common/Validate.hpp"
+
+namespace tractor_coop {
+namespace can {
+
+void EcuStubOptions::validate(const std::string& name) const {
+  requirePositive(name + ".command_timeout", command_timeout);
+  requirePositive(name + ".status_period", status_period);
+  for (auto [field, value] : {std::pair<const char*, std::uint8_t>{"ecu_address", ecu_address},
+                              std::pair<const char*, std::uint8_t>{"navigator_address", navigator_address}}) {
+    if (value >= 0xFE) failInput(name + "." + field, std::to_string(value), "0xFE and 0xFF are not node addresses");
+  }
+  if (ecu_address == navigator_address) {
+    failInput(name + ".navigator_address", std::to_string(navigator_address), "must differ from ecu_address");
+  }
+}
+
+namespace {
+DecoderOptions decoderOptions(const EcuStubOptions& o) {
+  o.validate("ecu_stub");
+  DecoderOptions d;
+  d.own_address = o.ecu_address;
+  d.accepted_sources = {o.navigator_address};
+  return d;
+}
+}  // namespace
+
+EcuStub::EcuStub(CanDriver& bus, VehiclePlant& plant, EcuStubOptions options)
+    : bus_(bus), plant_(plant), options_(options), decoder_(decoderOptions(options)) {}
+
+void EcuStub::apply(const IsoMessage& message, double now) {
+  if (const auto* g = std::get_if<GuidanceSystemCommand>(&message)) {
+    // Not intended to steer: the navigator has let go; the stub holds the wheels straight.
+    curvature_cmd_ = g->status == CurvatureCommandStatus::kIntendedToSteer ? g->curvature : 0.0;
+    last_guidance_ = now;
+  } else if (const auto* s = std::get_if<MachineSelectedSpeedCommand>(&message)) {
+    const double magnitude = std::min({s->speed_setpoint, s->speed_limit, plant_.params().max_speed});
+    if (s->direction == MachineDirection::kForward) {
+      speed_cmd_ = magnitude;
+    } else if (s->direction == MachineDirection::kReverse) {
+      speed_cmd_ = -magnitude;
+    } else {
+      speed_cmd_ = 0.0;  // direction error / not available: do not move
+    }
+    last_speed_ = now;
+  } else if (const auto* f = std::get_if<TractorFunctionCommand>(&message)) {
+    // "No change" fields keep the current state.
+    if (f->shuttle != ShuttleDirection::kNoChange) functions_.shuttle = f->shuttle;
+    if (f->pto != BitState::kNotAvailable) functions_.pto = f->pto;
+    if (f->engine_stop != BitState::kNotAvailable) functions_.engine_stop = f->engine_stop;
+    if (f->brake != BitState::kNotAvailable) functions_.brake = f->brake;
+    if (f->hitch_position_percent) functions_.hitch_position_percent = f->hitch_position_percent;
+    if (f->gear) functions_.gear = f->gear;
+    if (f->engine_speed_rpm) functions_.engine_speed_rpm = f->engine_speed_rpm;
+  }
+  // Status messages of other nodes are not commands for the ECU.
+}
+
+void EcuStub::step(double dt) {
+  requirePositive("EcuStub.step dt", dt);
+  const double now = plant_.time();
+  can_frame frame{};
+  while (bus_.receive(frame, std::chrono::milliseconds(0))) {
+    if (tap_) tap_(frame);
+    const DecodeResult r = decoder_.decode(frame);
+    if (r.ok()) apply(r.frame->message, now);
+  }
+  const auto stale = [&](double last) { return last < 0.0 || now - last > options_.command_timeout; };
+  lost_ = stale(last_guidance_) || stale(last_speed_);
+  const bool brake = functions_.brake == BitState::kOn;
+  const bool engine_stopped = functions_.engine_stop == BitState::kOn;
+  holding_ = lost_ || brake || engine_stopped;
+  if (holding_) {
+    plant_.emergencyStop();
+  } else if (plant_.emergencyStopped()) {
+    plant_.clearEmergencyStop();
+  }
+  const bool neutral = functions_.shuttle == ShuttleDirection::kNeutral;
+  plant_.command(curvature_cmd_, holding_ || neutral ? 0.0 : speed_cmd_);
+  plant_.step(dt);
+  if (plant_.speed() < 0.0) reverse_ = true;
+  if (plant_.speed() > 0.0) reverse_ = false;
+  if (plant_.time() >= next_status_) {
+    sendStatus();
+    // Keep the 100 ms grid; after a long step send once, not a burst.
+    while (next_status_ <= plant_.time()) next_status_ += options_.status_period;
+  }
+}
+
+void EcuStub::send(const IsoMessage& message) {
+  // Machine Info (PDU1) goes to the navigator; the PDU2 messages are broadcasts.
+  const std::uint8_t destination = isPdu1(pgnOf(message)) ? options_.navigator_address : kGlobalAddress;
+  const can_frame f = encodeFrame(message, Addressing{options_.ecu_address, destination, {}});
+  bus_.send(f);
+  if (tap_) tap_(f);
+}
+
+void EcuStub::sendStatus() {
+  GuidanceMachineInfo info;
+  // The codec range is +-8.03 1/m; a plant never realises more, clamp only guards the encoder.
+  info.estimated_curvature = std::clamp(plant_.curvature(), -8.0, 8.0);
+  info.mechanical_system_lockout = BitState::kOff;
+  info.steering_readiness = holding_ ? BitState::kOff : BitState::kOn;
+  info.steering_input_position = BitState::kOff;
+  info.request_reset_command_status = BitState::kOff;
+  const double max_k = plant_.params().maxPlantCurvature();
+  // ISO sign: + = right. A left command beyond the limit means only "higher" (more right) values act.
+  if (curvature_cmd_ > max_k) {
+    info.limit_status = GuidanceLimitStatus::kLimitedLow;
+  } else if (curvature_cmd_ < -max_k) {
+    info.limit_status = GuidanceLimitStatus::kLimitedHigh;
+  } else {
+    info.limit_status = GuidanceLimitStatus::kNotLimited;
+  }
+  info.exit_reason_code = 0x3F;
+  info.remote_engage_switch = BitState::kNotAvailable;
+  send(info);
+
+  WheelBasedSpeedDistance wheel;
+  wheel.speed = std::min(std::abs(plant_.speed()), 64.255);
+  wheel.distance = std::fmod(plant_.odometer(), kMaxValid32 * 0.001);  // J1939 distance wraps
+  wheel.direction = reverse_ ? MachineDirection::kReverse : MachineDirection::kForward;
+  wheel.key_switch = functions_.engine_stop == BitState::kOn ? BitState::kOff : BitState::kOn;
+  wheel.implement_start_stop = BitState::kNotAvailable;
+  wheel.operator_direction_reversed = BitState::kOff;
+  send(wheel);
+
+  TractorFunctionStatus status;
+  static_cast<TractorFunctions&>(status) = functions_;
+  if (status.shuttle == ShuttleDirection::kNoChange) {
+    status.shuttle = reverse_ ? ShuttleDirection::kReverse : ShuttleDirection::kForward;
+  }
+  if (holding_) status.brake = BitState::kOn;  // the ECU stop brakes
+  send(status);
+  ++status_cycles_;
+}
+
+}  // namespace can
+}  // namespace tractor_coop

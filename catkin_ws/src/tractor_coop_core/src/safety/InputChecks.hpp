@@ -1,7 +1,7 @@
 #pragma once
 
-// Private to src/safety: cheap validity checks for hot paths. They test with plain comparisons and
-// build the error message (strings) only when an input is bad.
+// Private to src/safety: cheap validity checks for hot paths. The test is inline plain comparisons;
+// the error message (strings) is built out of line only when an input is bad.
 
 #include <cmath>
 
@@ -12,18 +12,24 @@
 namespace tractor_coop {
 namespace safety_detail {
 
+/// Throws the InvalidInput for a bad pose or footprint (cold path of the checks below).
+[[noreturn, gnu::cold, gnu::noinline]] void failPose(const char* name, const Pose2& p);
+[[noreturn, gnu::cold, gnu::noinline]] void failFootprint(const char* name, const TractorFootprint& fp);
+
+/// The condition TractorFootprint::validate enforces; NaN fails every comparison, the sum rejects inf.
+inline bool footprintOk(const TractorFootprint& fp) {
+  return fp.l_width > 0.0 && std::isfinite(fp.l_width) && fp.l_front >= 0.0 && std::isfinite(fp.l_front) &&
+         fp.l_rear >= 0.0 && std::isfinite(fp.l_rear) && fp.l_front + fp.l_rear > 0.0;
+}
+
 /// Throws InvalidInput naming "<name>.x|y|yaw" if the pose is not finite.
 inline void checkPose(const char* name, const Pose2& p) {
-  if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw)) return;
-  const std::string n(name);
-  requireFinite(n + ".x", p.x);
-  requireFinite(n + ".y", p.y);
-  requireFinite(n + ".yaw", p.yaw);
+  if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw))) failPose(name, p);
 }
 
 /// Throws InvalidInput naming "<name>.<field>" if the footprint is invalid.
 inline void checkFootprint(const char* name, const TractorFootprint& fp) {
-  if (!fp.isValid()) fp.validate(name);
+  if (!footprintOk(fp)) failFootprint(name, fp);
 }
 
 }  // namespace safety_detail

@@ -2,15 +2,12 @@
 
 #include <cmath>
 
+#include "InputChecks.hpp"
 #include "tractor_coop_core/common/Validate.hpp"
 
 namespace tractor_coop {
 
-bool TractorFootprint::isValid() const {
-  // Written so that NaN fails every comparison; the sum check also rejects inf.
-  return l_width > 0.0 && std::isfinite(l_width) && l_front >= 0.0 && std::isfinite(l_front) && l_rear >= 0.0 &&
-         std::isfinite(l_rear) && l_front + l_rear > 0.0;
-}
+bool TractorFootprint::isValid() const { return safety_detail::footprintOk(*this); }
 
 void TractorFootprint::validate(const std::string& name) const {
   const std::string prefix = name.empty() ? "" : name + ".";
@@ -30,5 +27,22 @@ TractorFootprint TractorFootprint::fromYaml(const YamlReader& r) {
   fp.validate(r.path());
   return fp;
 }
+
+namespace safety_detail {
+
+void failPose(const char* name, const Pose2& p) {
+  const std::string n(name);
+  requireFinite(n + ".x", p.x);
+  requireFinite(n + ".y", p.y);
+  requireFinite(n + ".yaw", p.yaw);
+  failInput(n, "?", "failPose called with a finite pose");  // unreachable when used as intended
+}
+
+void failFootprint(const char* name, const TractorFootprint& fp) {
+  fp.validate(name);
+  failInput(name, "?", "failFootprint called with a valid footprint");  // unreachable when used as intended
+}
+
+}  // namespace safety_detail
 
 }  // namespace tractor_coop

@@ -126,7 +126,7 @@ TEST(FclCrossCheck, IndepSolverAlsoMissesOnRarePoses) {
   EXPECT_GT(over - d, 0.1);  // measured 0.242763 m
 }
 
-TEST(FclCrossCheck, DefaultLibccdSolverIsWrongAbreastWithOppositeHeadings) {
+TEST(FclCrossCheck, DefaultLibccdSolverIsWrongOnSymmetricAbreastAndCrossingPoses) {
   // Why fclRectangleDistance uses GST_INDEP. RT2 on the path 8 m over, working the other way, zone
   // centres abreast (base_links 0.6 m apart): gap 8.0 - 2.3 = 5.7 m. libccd (FCL's default) returned
   // 8.061 m with FCL 0.7.0 here: it overstates the clearance by 2.36 m. If FCL fixes this, this test
@@ -146,6 +146,17 @@ TEST(FclCrossCheck, DefaultLibccdSolverIsWrongAbreastWithOppositeHeadings) {
   const double ccd90 = fclRectangleDistance(a, centred, c, centred, FclSolver::Libccd);
   std::printf("libccd crossing at 90 deg: %.6f m (true 6.0, error %.3f m)\n", ccd90, ccd90 - 6.0);
   EXPECT_GT(std::fabs(ccd90 - 6.0), 1.0);
+
+  // Same heading side by side (DESIGN.md's case). With RT1/RT2 libccd was exact on every same-heading
+  // pose tried; with 4 m x 2 m zones centred on base_link, 5.8 m apart and 1.2 m staggered, the
+  // gap is 5.8 - 2.0 = 3.8 m and libccd returned 6.4405 m.
+  const TractorFootprint box{2.0, 2.0, 2.0};
+  const Pose2 s{1.2, -5.8, 0.0};
+  EXPECT_NEAR(rectangleZoneDistance(a, box, s, box), 3.8, 1e-12);
+  EXPECT_NEAR(fclRectangleDistance(a, box, s, box), 3.8, 1e-9);
+  const double ccd_sbs = fclRectangleDistance(a, box, s, box, FclSolver::Libccd);
+  std::printf("libccd side by side, same heading: %.6f m (true 3.8, error %.3f m)\n", ccd_sbs, ccd_sbs - 3.8);
+  EXPECT_GT(std::fabs(ccd_sbs - 3.8), 1.0);
 }
 
 TEST(FclCrossCheck, LibccdFailsOnTheFieldGridWhereIndepDoesNot) {

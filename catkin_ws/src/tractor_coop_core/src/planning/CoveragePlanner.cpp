@@ -5,8 +5,10 @@
 #include <limits>
 
 #include "tractor_coop_core/common/Validate.hpp"
+#include "NumberText.hpp"
 
 namespace tractor_coop {
+using planning_detail::numText;
 namespace {
 
 std::string orderName(PlanOptions::Order o) { return o == PlanOptions::Order::Adjacent ? "adjacent" : "skip"; }
@@ -46,6 +48,8 @@ Plan plan(const Field& field, const PlanOptions& options, bool formation) {
   std::vector<std::string> ids = formation ? std::vector<std::string>{"rt1", "rt2"} : std::vector<std::string>{"rt1"};
   double worstShortfall = -std::numeric_limits<double>::infinity();
   std::string worstText;
+  double worstSide = 0.0;
+  std::string worstSideText;
   for (std::size_t r = 0; r < ids.size(); ++r) {
     // RT1 keeps the high-y swath of every formation pass, RT2 the low-y one (docs/planning.md).
     const int sideOffset = (formation && r == 0) ? 1 : 0;
@@ -85,17 +89,26 @@ Plan plan(const Field& field, const PlanOptions& options, bool formation) {
         ts.duration = t.duration(options.turnSpeed());
         ts.reverse_length = t.reverse_length;
         double overshoot = -std::numeric_limits<double>::infinity();
+        double side = 0.0;
         for (const auto& pt : t.points) {
           ts.max_curvature = std::max(ts.max_curvature, std::abs(pt.curvature));
-          overshoot = std::max(overshoot, field.overshootAlongRows({pt.x, pt.y}) + options.boundary_margin);
+          const Field::Overshoot o = field.overshoot({pt.x, pt.y});
+          overshoot = std::max(overshoot, o.along_rows + options.boundary_margin);
+          side = std::max(side, o.across_rows + options.boundary_margin);
         }
         ts.required_headland_depth = h + overshoot;
+        ts.side_overshoot = side;
+        const std::string what = "the " + turnTypeName(t.type) + " turn of " + route.tractor_id + " from swath index " +
+                                 std::to_string(prev.swath) + " to " + std::to_string(swath) +
+                                 " (w = " + numText(std::round(std::abs(t.spacing) * 1000) / 1000) + " m)";
         if (overshoot > worstShortfall) {
           worstShortfall = overshoot;
-          worstText = "the " + turnTypeName(t.type) + " turn of " + route.tractor_id + " from swath index " +
-                      std::to_string(prev.swath) + " to " + std::to_string(swath) + " (w = " +
-                      formatValue(std::round(std::abs(t.spacing) * 1000) / 1000) + " m) needs " +
-                      formatValue(std::round(ts.required_headland_depth * 1000) / 1000) + " m";
+          worstText = what + " needs " + numText(std::round(ts.required_headland_depth * 1000) / 1000) + " m";
+        }
+        if (side > worstSide) {
+          worstSide = side;
+          worstSideText = what + " reaches " + numText(std::round(side * 1000) / 1000) +
+                          " m beyond the side of the field";
         }
         p.turns.push_back(ts);
         route.segments.push_back(std::move(turn));
@@ -112,14 +125,15 @@ Plan plan(const Field& field, const PlanOptions& options, bool formation) {
   }
   p.required_headland_depth = 0.0;
   for (const auto& t : p.turns) p.required_headland_depth = std::max(p.required_headland_depth, t.required_headland_depth);
+  for (const auto& t : p.turns) p.side_overshoot = std::max(p.side_overshoot, t.side_overshoot);
   if (options.require_turns_inside && worstShortfall > 1e-9) {
-    if (std::isinf(worstShortfall)) {
-      failInput("field.headland_depth", formatValue(h), "cannot help: a turn leaves the field sideways (" + worstText + ")");
-    }
-    failInput("field.headland_depth", formatValue(h),
+    failInput("field.headland_depth", numText(h),
               "is too shallow: " + worstText +
-                  (options.boundary_margin > 0 ? " (with planner.boundary_margin = " + formatValue(options.boundary_margin) + ")"
+                  (options.boundary_margin > 0 ? " (with planner.boundary_margin = " + numText(options.boundary_margin) + ")"
                                                : ""));
+  }
+  if (options.require_turns_inside && worstSide > options.max_side_overshoot + 1e-9) {
+    failInput("planner.max_side_overshoot", numText(options.max_side_overshoot), "is exceeded: " + worstSideText);
   }
   return p;
 }
@@ -158,6 +172,7 @@ void PlanOptions::validate() const {
   requirePositive("planner.pass_point_spacing", pass_point_spacing);
   requirePositive("planner.turn_point_spacing", turn_point_spacing);
   requireNonNegative("planner.boundary_margin", boundary_margin);
+  requireNonNegative("planner.max_side_overshoot", max_side_overshoot);
   turnOptions().validate();
 }
 
@@ -175,7 +190,7 @@ TurnOptions PlanOptions::turnOptions() const {
 PlanOptions PlanOptions::fromYaml(const YamlReader& r) {
   r.rejectUnknownKeys({"order", "skip", "turn_type", "min_turn_radius", "work_speed_kmh", "turn_speed_kmh", "lead_in",
                        "settle", "back_up", "longitudinal_spacing", "pass_point_spacing", "turn_point_spacing",
-                       "boundary_margin", "require_turns_inside"});
+                       "boundary_margin", "max_side_overshoot", "require_turns_inside"});
   PlanOptions o;
   const std::string order = r.getString("order", orderName(o.order));
   if (order == "adjacent") {
@@ -206,6 +221,7 @@ PlanOptions PlanOptions::fromYaml(const YamlReader& r) {
   o.pass_point_spacing = r.getDouble("pass_point_spacing", o.pass_point_spacing);
   o.turn_point_spacing = r.getDouble("turn_point_spacing", o.turn_point_spacing);
   o.boundary_margin = r.getDouble("boundary_margin", o.boundary_margin);
+  o.max_side_overshoot = r.getDouble("max_side_overshoot", o.max_side_overshoot);
   o.require_turns_inside = r.getBool("require_turns_inside", o.require_turns_inside);
   o.validate();
   return o;
@@ -216,16 +232,17 @@ YAML::Node PlanOptions::toYaml() const {
   n["order"] = orderName(order);
   n["skip"] = skip;
   n["turn_type"] = turnChoiceName(turn_type);
-  n["min_turn_radius"] = formatValue(min_turn_radius);
-  n["work_speed_kmh"] = formatValue(work_speed_kmh);
-  n["turn_speed_kmh"] = formatValue(turn_speed_kmh);
-  n["lead_in"] = formatValue(lead_in);
-  n["settle"] = formatValue(settle);
-  n["back_up"] = formatValue(back_up);
-  n["longitudinal_spacing"] = formatValue(longitudinal_spacing);
-  n["pass_point_spacing"] = formatValue(pass_point_spacing);
-  n["turn_point_spacing"] = formatValue(turn_point_spacing);
-  n["boundary_margin"] = formatValue(boundary_margin);
+  n["min_turn_radius"] = numText(min_turn_radius);
+  n["work_speed_kmh"] = numText(work_speed_kmh);
+  n["turn_speed_kmh"] = numText(turn_speed_kmh);
+  n["lead_in"] = numText(lead_in);
+  n["settle"] = numText(settle);
+  n["back_up"] = numText(back_up);
+  n["longitudinal_spacing"] = numText(longitudinal_spacing);
+  n["pass_point_spacing"] = numText(pass_point_spacing);
+  n["turn_point_spacing"] = numText(turn_point_spacing);
+  n["boundary_margin"] = numText(boundary_margin);
+  n["max_side_overshoot"] = numText(max_side_overshoot);
   n["require_turns_inside"] = require_turns_inside;
   return n;
 }

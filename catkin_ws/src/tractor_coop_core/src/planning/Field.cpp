@@ -7,15 +7,17 @@
 #include <utility>
 
 #include "tractor_coop_core/common/Validate.hpp"
+#include "NumberText.hpp"
 
 namespace tractor_coop {
+using planning_detail::numText;
 namespace {
 
 constexpr double kEps = 1e-9;
 
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-std::string pointText(const Eigen::Vector2d& p) { return "(" + formatValue(p.x()) + ", " + formatValue(p.y()) + ")"; }
+std::string pointText(const Eigen::Vector2d& p) { return "(" + numText(p.x()) + ", " + numText(p.y()) + ")"; }
 
 // Sign of the turn a -> b -> c with a tolerance relative to the edge lengths.
 int orientation(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
@@ -141,8 +143,8 @@ Field Field::fromSpec(const FieldSpec& spec) {
     if (width > 0.0) {
       requireFinite("field.width", width);
       if (width < spec.swath_width) {
-        failInput("field.width", formatValue(width),
-                  "is narrower than one swath (field.swath_width = " + formatValue(spec.swath_width) + ")");
+        failInput("field.width", numText(width),
+                  "is narrower than one swath (field.swath_width = " + numText(spec.swath_width) + ")");
       }
     } else {
       if (spec.swath_count < 1) failInput("field.swaths", std::to_string(spec.swath_count), "must be >= 1");
@@ -173,8 +175,8 @@ Field Field::fromSpec(const FieldSpec& spec) {
   const double w = spec.swath_width;
   const int strips = static_cast<int>(std::floor((vmax - vmin) / w + 1e-9));
   if (strips < 1) {
-    failInput("field.swath_width", formatValue(w),
-              "is wider than the field across the rows (" + formatValue(vmax - vmin) + " m)");
+    failInput("field.swath_width", numText(w),
+              "is wider than the field across the rows (" + numText(vmax - vmin) + " m)");
   }
   const double h = spec.headland_depth;
   double longest_strip = 0.0;
@@ -197,8 +199,8 @@ Field Field::fromSpec(const FieldSpec& spec) {
     f.swaths_.push_back(s);
   }
   if (f.swaths_.empty()) {
-    failInput("field.headland_depth", formatValue(h),
-              "leaves no row: the longest strip along the rows is " + formatValue(longest_strip) +
+    failInput("field.headland_depth", numText(h),
+              "leaves no row: the longest strip along the rows is " + numText(longest_strip) +
                   " m, shorter than two headlands");
   }
   f.unworked_width_ = (vmax - vmin) - static_cast<double>(f.swaths_.size()) * w;
@@ -216,14 +218,25 @@ bool Field::contains(const Eigen::Vector2d& p) const {
   return true;
 }
 
-double Field::overshootAlongRows(const Eigen::Vector2d& p) const {
+Field::Overshoot Field::overshoot(const Eigen::Vector2d& p) const {
   const RowFrame frame(spec_.row_direction);
   std::vector<Eigen::Vector2d> rowPoly;
-  for (const auto& q : boundary_) rowPoly.push_back(frame.toRow(q));
+  double vmin = std::numeric_limits<double>::infinity(), vmax = -vmin;
+  for (const auto& q : boundary_) {
+    rowPoly.push_back(frame.toRow(q));
+    vmin = std::min(vmin, rowPoly.back().y());
+    vmax = std::max(vmax, rowPoly.back().y());
+  }
+  Overshoot o;
+  if (rowPoly.empty()) {
+    o.along_rows = o.across_rows = std::numeric_limits<double>::infinity();
+    return o;
+  }
   const Eigen::Vector2d r = frame.toRow(p);
-  const auto c = chord(rowPoly, r.y());
-  if (!c) return std::numeric_limits<double>::infinity();
-  return std::max(c->first - r.x(), r.x() - c->second);
+  o.across_rows = std::max(vmin - r.y(), r.y() - vmax);
+  const auto c = chord(rowPoly, std::clamp(r.y(), vmin, vmax));
+  o.along_rows = c ? std::max(c->first - r.x(), r.x() - c->second) : std::numeric_limits<double>::infinity();
+  return o;
 }
 
 FieldSpec fieldSpecFromYaml(const YamlReader& field) {
@@ -273,27 +286,27 @@ YAML::Node fieldSpecToYaml(const FieldSpec& spec) {
   YAML::Node n;
   if (spec.shape == FieldSpec::Shape::Rectangle) {
     n["type"] = "rectangle";
-    n["row_length"] = formatValue(spec.row_length);
+    n["row_length"] = numText(spec.row_length);
     if (spec.width > 0.0) {
-      n["width"] = formatValue(spec.width);
+      n["width"] = numText(spec.width);
     } else {
       n["swaths"] = spec.swath_count;
     }
   } else {
     n["type"] = "polygon";
-    n["row_direction"] = formatValue(spec.row_direction);
+    n["row_direction"] = numText(spec.row_direction);
     YAML::Node list(YAML::NodeType::Sequence);
     for (const auto& v : spec.vertices) {
       YAML::Node p;
-      p["x"] = formatValue(v.x());
-      p["y"] = formatValue(v.y());
+      p["x"] = numText(v.x());
+      p["y"] = numText(v.y());
       p.SetStyle(YAML::EmitterStyle::Flow);
       list.push_back(p);
     }
     n["vertices"] = list;
   }
-  n["swath_width"] = formatValue(spec.swath_width);
-  n["headland_depth"] = formatValue(spec.headland_depth);
+  n["swath_width"] = numText(spec.swath_width);
+  n["headland_depth"] = numText(spec.headland_depth);
   return n;
 }
 

@@ -4,15 +4,17 @@
 #include <limits>
 
 #include "tractor_coop_core/common/Validate.hpp"
+#include "NumberText.hpp"
 
 namespace tractor_coop {
+using planning_detail::numText;
 namespace {
 
 constexpr int kFormatVersion = 1;
 
 YAML::Node num(double v) {
   if (std::isinf(v)) return YAML::Node(v > 0 ? ".inf" : "-.inf");
-  return YAML::Node(formatValue(v));
+  return YAML::Node(numText(v));
 }
 
 YAML::Node flowList() {
@@ -89,6 +91,7 @@ std::string planToYaml(const Plan& plan) {
   order["narrow_jumps"] = narrow;
   root["order"] = order;
   root["required_headland_depth"] = num(plan.required_headland_depth);
+  root["side_overshoot"] = num(plan.side_overshoot);
 
   YAML::Node routes(YAML::NodeType::Sequence);
   for (std::size_t r = 0; r < plan.routes.size(); ++r) {
@@ -142,6 +145,7 @@ std::string planToYaml(const Plan& plan) {
     n["reverse_length"] = num(t.reverse_length);
     n["max_curvature"] = num(t.max_curvature);
     n["required_headland_depth"] = num(t.required_headland_depth);
+    n["side_overshoot"] = num(t.side_overshoot);
     n.SetStyle(YAML::EmitterStyle::Flow);
     turns.push_back(n);
   }
@@ -160,7 +164,7 @@ Plan planFromYaml(const std::string& text) {
     failInput("plan", "<text>", std::string("is not valid YAML: ") + e.what());
   }
   const YamlReader root(doc, "");
-  root.rejectUnknownKeys({"plan_format", "field", "planner", "formation", "order", "required_headland_depth", "routes",
+  root.rejectUnknownKeys({"plan_format", "field", "planner", "formation", "order", "required_headland_depth", "side_overshoot", "routes",
                           "turns"});
   const int version = root.getInt("plan_format");
   if (version != kFormatVersion) failInput("plan_format", std::to_string(version), "must be " + std::to_string(kFormatVersion));
@@ -180,6 +184,7 @@ Plan planFromYaml(const std::string& text) {
     p.order.narrow_jumps.push_back(nj);
   }
   p.required_headland_depth = getExtended(root, "required_headland_depth");
+  p.side_overshoot = getExtended(root, "side_overshoot");
 
   for (std::size_t r = 0; r < listSize(root, "routes"); ++r) {
     const YamlReader rn = item(root, "routes", r);
@@ -244,6 +249,7 @@ Plan planFromYaml(const std::string& text) {
     t.reverse_length = tn.getDouble("reverse_length");
     t.max_curvature = tn.getDouble("max_curvature");
     t.required_headland_depth = getExtended(tn, "required_headland_depth");
+    t.side_overshoot = getExtended(tn, "side_overshoot");
     p.turns.push_back(t);
   }
   return p;

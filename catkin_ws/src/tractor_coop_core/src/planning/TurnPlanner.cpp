@@ -7,8 +7,10 @@
 #include <stdexcept>
 
 #include "tractor_coop_core/common/Validate.hpp"
+#include "NumberText.hpp"
 
 namespace tractor_coop {
+using planning_detail::numText;
 namespace {
 
 // A piece of a turn with constant curvature and direction.
@@ -102,11 +104,11 @@ Pose2 localEntry(const Pose2& exit, const Pose2& entry) {
   const double dx = entry.x - exit.x, dy = entry.y - exit.y;
   Pose2 l{c * dx + s * dy, -s * dx + c * dy, wrapAngle(entry.yaw - exit.yaw)};
   if (std::abs(wrapAngle(l.yaw - M_PI)) > 1e-6) {
-    failInput("turn entry.yaw", formatValue(entry.yaw),
-              "must be opposite to the exit heading " + formatValue(exit.yaw) + " (a U-turn between parallel passes)");
+    failInput("turn entry.yaw", numText(entry.yaw),
+              "must be opposite to the exit heading " + numText(exit.yaw) + " (a U-turn between parallel passes)");
   }
   l.yaw = M_PI;
-  if (std::abs(l.y) < 1e-6) failInput("turn spacing", formatValue(l.y), "the next pass must be beside this one");
+  if (std::abs(l.y) < 1e-6) failInput("turn spacing", numText(l.y), "the next pass must be beside this one");
   return l;
 }
 
@@ -128,8 +130,8 @@ void TurnOptions::validate() const {
   requireNonNegative("planner.back_up", back_up);
   requirePositive("planner.turn_point_spacing", point_spacing);
   if (settle > lead_in) {
-    failInput("planner.settle", formatValue(settle),
-              "must be <= planner.lead_in = " + formatValue(lead_in) + " (F would lie inside the worked row)");
+    failInput("planner.settle", numText(settle),
+              "must be <= planner.lead_in = " + numText(lead_in) + " (F would lie inside the worked row)");
   }
 }
 

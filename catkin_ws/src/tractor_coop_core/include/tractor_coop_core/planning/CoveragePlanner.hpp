@@ -30,6 +30,10 @@ struct PlanOptions {
   double pass_point_spacing = 0.5;     ///< max distance between pass points, m
   double turn_point_spacing = 0.1;     ///< max distance between turn points, m
   double boundary_margin = 0.0;        ///< clearance the turn track must keep from the boundary, m
+  /// How far a turn's track may leave the field beside its outermost swath, m. The 9-state turn
+  /// with w < r backs up r - w beyond the pass it leaves: 1.8 m from the edge swath with 2.2 m
+  /// passes (0.7 m outside the field; the tractor's own half width already overhangs the edge).
+  double max_side_overshoot = 1.0;
   bool require_turns_inside = true;    ///< false: plan anyway and report the shortfall
 
   /// InvalidInput naming "planner.<key>" for a bad value.
@@ -55,6 +59,7 @@ struct TurnSummary {
   double reverse_length = 0.0;   ///< m
   double max_curvature = 0.0;    ///< max |curvature| over its points, 1/m
   double required_headland_depth = 0.0;  ///< headland depth this turn needs (with the margin), m
+  double side_overshoot = 0.0;   ///< how far it leaves the field beside the outer swaths (with the margin), m
 };
 
 /// A coverage plan: the field, the order of passes, and each tractor's route.
@@ -67,6 +72,7 @@ struct Plan {
   std::vector<Pose2> start_poses;  ///< one per route: where each tractor starts
   std::vector<TurnSummary> turns;  ///< every turn of every route, in route order
   double required_headland_depth = 0.0;  ///< max over the turns, m
+  double side_overshoot = 0.0;           ///< max over the turns, m
 
   const TractorRoute& route(const std::string& tractor_id) const;
 };

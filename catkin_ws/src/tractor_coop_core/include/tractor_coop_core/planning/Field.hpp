@@ -60,9 +60,14 @@ class Field {
 
   /// True when `p` lies inside the boundary or on it.
   bool contains(const Eigen::Vector2d& p) const;
-  /// How far `p` lies beyond the boundary measured along the rows (the headland depth missing
-  /// there); <= 0 when inside (minus the slack). +inf when the row line through p misses the field.
-  double overshootAlongRows(const Eigen::Vector2d& p) const;
+  /// How far `p` lies beyond the field, split by direction (both <= 0 when inside: minus the slack).
+  struct Overshoot {
+    double along_rows = 0.0;   ///< beyond the row-end boundary, measured along the rows: headland missing, m
+    double across_rows = 0.0;  ///< beyond the outermost rows' side of the field, across the rows, m
+  };
+  /// along_rows is measured on the row line through `p`, or on the outermost row line when `p`
+  /// lies beside the field (across_rows > 0).
+  Overshoot overshoot(const Eigen::Vector2d& p) const;
 
  private:
   FieldSpec spec_;

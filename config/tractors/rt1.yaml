@@ -30,7 +30,7 @@ tracker:
   bandwidth: 0.6                # lateral response natural frequency per metre travelled, 1/m
   damping: 0.8
   max_approach_angle_deg: 35.0  # heading asked for at most to close a large lateral error
-  curvature_preview_time: 0.5   # about half the time the steering needs from straight to full lock, s
+  curvature_preview_time: 0.5   # about half the 1.1 s the steering needs from straight to 4 m radius, s
   dead_time_compensation: true  # Smith predictor over the actuator dead time
   stop_decel: 0.25              # planned deceleration into cusps and the route end (< max_decel), m/s^2
   creep_speed: 0.05             # m/s

@@ -30,7 +30,7 @@ tracker:
   bandwidth: 0.6                # lateral response natural frequency per metre travelled, 1/m
   damping: 0.8
   max_approach_angle_deg: 35.0
-  curvature_preview_time: 0.6   # slower steering than RT1, s
+  curvature_preview_time: 0.8   # about half the 1.7 s straight-to-full-lock steering time, s
   dead_time_compensation: true
   stop_decel: 0.25              # m/s^2
   creep_speed: 0.05             # m/s

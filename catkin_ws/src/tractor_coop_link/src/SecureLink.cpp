@@ -184,10 +184,11 @@ void SecureLink::drop(DropReason reason, const std::string& channel, const std::
     drop_logged_[i] = true;
   }
   // Only the first of each reason is logged: a flood must not flood the log too.
+  // An unproven boot is normal for the first heartbeat after either side starts.
   if (first) {
-    logger_(LinkLogLevel::Warn, std::string("dropped packet (") + dropReasonName(reason) +
-                                    ") on " + channel + ": " + detail +
-                                    "; further drops are only counted");
+    logger_(reason == DropReason::UnprovenBoot ? LinkLogLevel::Info : LinkLogLevel::Warn,
+            std::string("dropped packet (") + dropReasonName(reason) + ") on " + channel + ": " +
+                detail + "; further drops are only counted");
   }
 }
 

@@ -42,3 +42,16 @@ TEST(TractorFootprint, FromYamlReadsAndNamesFullPath) {
   EXPECT_EQ(errorOf([&] { TractorFootprint::fromYaml(root.child("rt3").child("footprint")); }),
             "tractors.rt3.footprint.l_rear = <missing>: is required");
 }
+
+TEST(TractorFootprint, ShippedTractorConfigsLoadWithThePapersValues) {
+  const std::string dir = std::string(TRACTOR_COOP_REPO_DIR) + "/config/tractors/";
+  const TractorFootprint expected[2] = {safety_test::rt1(), safety_test::rt2()};
+  const char* files[2] = {"rt1.yaml", "rt2.yaml"};
+  for (int i = 0; i < 2; ++i) {
+    const YamlReader doc = YamlReader::fromFile(dir + files[i]);
+    const TractorFootprint fp = TractorFootprint::fromYaml(doc.child("footprint"));
+    EXPECT_DOUBLE_EQ(fp.l_width, expected[i].l_width) << files[i];
+    EXPECT_DOUBLE_EQ(fp.l_front, expected[i].l_front) << files[i];
+    EXPECT_DOUBLE_EQ(fp.l_rear, expected[i].l_rear) << files[i];
+  }
+}

@@ -14,7 +14,7 @@ catkin_package(
   CATKIN_DEPENDS roscpp tractor_coop_core tractor_coop_msgs geometry_msgs nav_msgs
 )
 
-add_library(${PROJECT_NAME} src/Params.cpp src/Conversions.cpp src/SimAcknowledger.cpp)
+add_library(${PROJECT_NAME} src/Conversions.cpp src/Job.cpp src/Params.cpp src/SimAcknowledger.cpp)
 target_link_libraries(${PROJECT_NAME} ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME} ${catkin_EXPORTED_TARGETS})
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)

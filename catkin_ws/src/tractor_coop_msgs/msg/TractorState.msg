@@ -5,7 +5,10 @@ geometry_msgs/Pose2D pose     # base_link (rear-axle centre) in map; theta = yaw
 float64 speed                 # m/s, signed: < 0 reversing
 float64 curvature             # 1/m, + = left (REP 103)
 int32 segment_index           # index into the route's segments (pass, turn, pass, ...); -1 before start
-int32 pass_index              # position of the current or last pass in the pass order; -1 before start
+int32 pass_index              # 0-based ordinal of the pass in this tractor's route: the pass worked, or
+                              # while turning (turn_state 1..9) the pass being turned away from
+geometry_msgs/Point pass_start  # (x0, y0) of that pass in map (Eq. 13); z = 0
+geometry_msgs/Point pass_end    # (x0', y0')
 int32 swath                   # 0-based swath index being worked (or left, in a turn)
 uint8 turn_state              # T_F of the paper: 0 working on a pass, 1..9 headland turn states
 float64 d1                    # distance to the end of the current pass along it, m (Eq. 13)

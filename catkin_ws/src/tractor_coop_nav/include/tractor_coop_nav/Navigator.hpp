@@ -1,0 +1,97 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include "tractor_coop_can/CanDriver.hpp"
+#include "tractor_coop_can/FrameDecoder.hpp"
+#include "tractor_coop_core/control/RouteFollower.hpp"
+#include "tractor_coop_core/coop/Observation.hpp"
+#include "tractor_coop_core/planning/Trajectory.hpp"
+
+namespace tractor_coop_nav {
+
+/// Settings of one navigator, validated before anything is sent on the bus.
+struct NavigatorOptions {
+  std::string tractor_id;           ///< "rt1" | "rt2"
+  std::uint8_t own_address = tractor_coop::can::kNavigatorAddress;  ///< J1939 source address
+  std::uint8_t ecu_address = tractor_coop::can::kTractorEcuAddress;  ///< PDU1 destination
+  double pose_timeout = 0.5;        ///< s without a pose estimate before the navigator holds the tractor
+  double robot_speed_limit = 0.97;  ///< m/s, sent as the speed limit of every speed command
+  void validate() const;
+};
+
+/// What the navigator publishes about itself each cycle (ROS: TractorState).
+struct NavigatorState {
+  tractor_coop::Pose2 pose;            ///< latest estimate
+  double speed = 0.0;                  ///< signed, m/s, wheel-based speed from the ECU
+  double curvature = 0.0;              ///< last commanded, 1/m
+  int segment_index = -1;
+  tractor_coop::TractorObservation observation;  ///< pass contract of coop/Observation.hpp
+  int swath = -1;
+  tractor_coop::TurnState turn_state = tractor_coop::kWorking;
+  double d1 = 0.0;
+  double lateral_error = 0.0;
+  bool stopped = false;
+  bool route_done = false;
+  std::string status;
+};
+
+/// The navigator without ROS: pose estimates and cooperation commands in, ISO 11783-7 guidance and
+/// speed commands out on the CAN driver, the route followed by RouteFollower. It never touches a
+/// plant: the ECU (real, or the stub) is only reached through the bus.
+class Navigator {
+ public:
+  /// `route` must outlive the navigator. Throws InvalidInput for bad options or route.
+  Navigator(const NavigatorOptions& options, const tractor_coop::TractorRoute& route,
+            const tractor_coop::VehicleParams& vehicle, const tractor_coop::TrackerParams& tracker,
+            tractor_coop::can::CanDriver& bus);
+
+  /// A base_link pose estimate taken at time `stamp` (s).
+  void onPose(const tractor_coop::Pose2& estimate, double stamp);
+  /// A command from the cooperation layer (or the link watchdog).
+  void onCooperation(const tractor_coop::CooperationCommand& command);
+  /// Holds the tractor for a local reason (e-stop, GNSS degraded) until released with "".
+  void setLocalHold(const std::string& reason);
+
+  /// One control cycle at time `now` (s): reads the ECU's frames, computes and sends the commands.
+  void tick(double now);
+
+  const NavigatorState& state() const { return state_; }
+  const tractor_coop::RouteFollower& follower() const { return follower_; }
+  /// Frames received per PGN and sent per PGN (diagnostics and tests).
+  const std::map<std::uint32_t, std::uint64_t>& receivedPerPgn() const { return rx_pgn_; }
+  const std::map<std::uint32_t, std::uint64_t>& sentPerPgn() const { return tx_pgn_; }
+  const tractor_coop::can::DecodeCounters& decodeCounters() const { return decoder_.counters(); }
+
+ private:
+  void readBus();
+  void send(const tractor_coop::can::IsoMessage& m);
+  void updateState();
+
+  NavigatorOptions options_;
+  const tractor_coop::TractorRoute& route_;
+  tractor_coop::RouteFollower follower_;
+  tractor_coop::can::CanDriver& bus_;
+  tractor_coop::can::FrameDecoder decoder_;
+  bool have_pose_ = false;
+  tractor_coop::Pose2 estimate_;
+  double pose_stamp_ = 0.0;
+  double last_tick_ = 0.0;
+  bool ticked_ = false;
+  double ecu_speed_ = 0.0;
+  bool coop_stop_ = false;
+  std::string coop_reason_;
+  std::string local_hold_;
+  NavigatorState state_;
+  std::map<std::uint32_t, std::uint64_t> rx_pgn_;
+  std::map<std::uint32_t, std::uint64_t> tx_pgn_;
+};
+
+/// The pass contract of TractorObservation for a route position: pass ordinal and geometry of the
+/// pass worked in segment `segment`, or of the pass a turn segment leaves.
+tractor_coop::TractorObservation observationAt(const tractor_coop::TractorRoute& route, std::size_t segment);
+
+}  // namespace tractor_coop_nav

@@ -1,0 +1,140 @@
+// navigator: follows this tractor's route of the job through the CAN link to its ECU.
+// Parameters are read and validated into options before the bus is opened or anything is sent.
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <cmath>
+#include <memory>
+
+#include "tractor_coop_can/LoopbackCanBus.hpp"
+#include "tractor_coop_can/SocketCanDriver.hpp"
+#include "tractor_coop_msgs/CoopCommand.h"
+#include "tractor_coop_msgs/TractorState.h"
+#include "tractor_coop_nav/Navigator.hpp"
+#include "tractor_coop_ros/Conversions.hpp"
+#include "tractor_coop_ros/Job.hpp"
+#include "tractor_coop_ros/Params.hpp"
+#include "tractor_coop_ros/SimAcknowledger.hpp"
+
+namespace {
+
+using tractor_coop_ros::optionalParam;
+using tractor_coop_ros::requireParam;
+
+struct NodeOptions {
+  tractor_coop_nav::NavigatorOptions nav;
+  std::string scenario_file;
+  std::string can_driver = "loopback";
+  std::string can_interface;
+  double control_period = 0.1;
+  std::string map_frame = "map";
+  std::string base_frame;
+};
+
+std::unique_ptr<tractor_coop::can::CanDriver> makeDriver(const NodeOptions& o, const ros::NodeHandle& pnh) {
+  if (o.can_driver == "loopback") return std::make_unique<tractor_coop::can::LoopbackCanDriver>(o.can_interface);
+  if (o.can_driver == "socketcan") return std::make_unique<tractor_coop::can::SocketCanDriver>(o.can_interface);
+  tractor_coop::failInput(pnh.resolveName("can_driver"), o.can_driver, "must be loopback or socketcan");
+}
+
+int address(const ros::NodeHandle& pnh, const std::string& name, int fallback) {
+  const int a = optionalParam<int>(pnh, name, fallback);
+  if (a < 0 || a > 0xFD) tractor_coop::failInput(pnh.resolveName(name), std::to_string(a), "must be a J1939 address 0..253");
+  return a;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return tractor_coop_ros::runNode(argc, argv, "navigator", [](ros::NodeHandle& nh, ros::NodeHandle& pnh) {
+    NodeOptions o;
+    o.nav.tractor_id = requireParam<std::string>(pnh, "tractor_id");
+    o.scenario_file = requireParam<std::string>(pnh, "scenario_file");
+    const tractor_coop_ros::Job job = tractor_coop_ros::loadJob(pnh.resolveName("scenario_file"), o.scenario_file);
+    const tractor_coop::TractorConfig& tractor = job.tractor(pnh.resolveName("tractor_id"), o.nav.tractor_id);
+    const tractor_coop::TractorRoute& route = job.route(pnh.resolveName("tractor_id"), o.nav.tractor_id);
+    o.can_driver = optionalParam<std::string>(pnh, "can_driver", o.can_driver);
+    o.can_interface = requireParam<std::string>(pnh, "can_interface");
+    o.control_period = optionalParam<double>(pnh, "control_period", job.scenario.sim.nav_period);
+    tractor_coop::requireInRange(pnh.resolveName("control_period"), o.control_period, 0.01, 0.2);
+    o.nav.own_address = static_cast<std::uint8_t>(address(pnh, "own_address", o.nav.own_address));
+    o.nav.ecu_address = static_cast<std::uint8_t>(address(pnh, "ecu_address", o.nav.ecu_address));
+    o.nav.pose_timeout = optionalParam<double>(pnh, "pose_timeout", o.nav.pose_timeout);
+    o.nav.robot_speed_limit = job.scenario.formation.v_max;
+    o.map_frame = optionalParam<std::string>(pnh, "map_frame", o.map_frame);
+    o.base_frame = optionalParam<std::string>(pnh, "base_frame", o.nav.tractor_id + "/base_link");
+    o.nav.validate();
+
+    auto bus = makeDriver(o, pnh);
+    bus->open();  // a missing interface is an error naming it, before any command
+    tractor_coop_nav::Navigator navigator(o.nav, route, tractor.vehicle, tractor.tracker, *bus);
+
+    ros::Publisher state_pub = nh.advertise<tractor_coop_msgs::TractorState>("state", 10);
+    ros::Publisher plan_pub = nh.advertise<nav_msgs::Path>("plan", 1, true);
+    plan_pub.publish(tractor_coop_ros::toPath(route, o.map_frame, ros::Time::now()));
+    tf2_ros::TransformBroadcaster tf;
+    tractor_coop_ros::SimAcknowledger ack(nh, o.control_period);
+
+    ros::Subscriber pose_sub = nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
+        "gnss/pose", 10, [&](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) {
+          navigator.onPose({m->pose.pose.position.x, m->pose.pose.position.y, tractor_coop_ros::yawOf(m->pose.pose.orientation)},
+                           m->header.stamp.toSec());
+        });
+    ros::Subscriber coop_sub = nh.subscribe<tractor_coop_msgs::CoopCommand>(
+        "coop/command", 10, [&](const tractor_coop_msgs::CoopCommand::ConstPtr& m) {
+          tractor_coop::CooperationCommand c;
+          c.stop = m->stop;
+          if (std::isfinite(m->speed_setpoint) && m->speed_setpoint >= 0.0) c.speed_setpoint = m->speed_setpoint;
+          c.speed_limit = m->speed_limit >= 0.0 ? m->speed_limit : 0.0;
+          c.skip_turn_step = m->skip_turn_step;
+          c.wait_reason = m->reason;
+          navigator.onCooperation(c);
+        });
+
+    const std::string id = o.nav.tractor_id;
+    ros::Timer timer = nh.createTimer(ros::Duration(o.control_period), [&](const ros::TimerEvent& ev) {
+      const ros::Time now = ev.current_expected;
+      navigator.tick(now.toSec());
+      const tractor_coop_nav::NavigatorState& s = navigator.state();
+      tractor_coop_msgs::TractorState msg;
+      msg.header.stamp = now;
+      msg.header.frame_id = o.map_frame;
+      msg.tractor_id = id;
+      msg.pose = tractor_coop_ros::toMessage(s.pose);
+      msg.speed = s.speed;
+      msg.curvature = s.curvature;
+      msg.segment_index = s.segment_index;
+      msg.pass_index = s.observation.pass_index;
+      msg.pass_start.x = s.observation.pass_start.x();
+      msg.pass_start.y = s.observation.pass_start.y();
+      msg.pass_end.x = s.observation.pass_end.x();
+      msg.pass_end.y = s.observation.pass_end.y();
+      msg.swath = s.swath;
+      msg.turn_state = static_cast<std::uint8_t>(s.turn_state);
+      msg.d1 = s.d1;
+      msg.lateral_error = s.lateral_error;
+      msg.stopped = s.stopped;
+      msg.route_done = s.route_done;
+      msg.status = s.status;
+      state_pub.publish(msg);
+
+      geometry_msgs::TransformStamped t;
+      t.header.stamp = now;
+      t.header.frame_id = o.map_frame;
+      t.child_frame_id = o.base_frame;
+      const geometry_msgs::Pose p = tractor_coop_ros::toPose3d(s.pose);
+      t.transform.translation.x = p.position.x;
+      t.transform.translation.y = p.position.y;
+      t.transform.rotation = p.orientation;
+      tf.sendTransform(t);
+      ack.done(now);
+    });
+    ROS_INFO("navigator %s: %zu segments, CAN %s:%s, control period %.3f s", id.c_str(), route.segments.size(),
+             o.can_driver.c_str(), o.can_interface.c_str(), o.control_period);
+    ros::spin();
+    bus->shutdown();
+  });
+}

@@ -1,0 +1,166 @@
+#include "tractor_coop_nav/Navigator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <variant>
+
+#include "tractor_coop_can/IsoMessages.hpp"
+#include "tractor_coop_core/common/Validate.hpp"
+
+namespace tractor_coop_nav {
+
+using namespace tractor_coop;
+namespace can = tractor_coop::can;
+
+void NavigatorOptions::validate() const {
+  if (tractor_id.empty()) failInput("~tractor_id", "\"\"", "must name the tractor (rt1, rt2)");
+  if (own_address == ecu_address)
+    failInput("~own_address", std::to_string(own_address), "must differ from ~ecu_address");
+  if (own_address > 0xFD) failInput("~own_address", std::to_string(own_address), "must be a J1939 address 0..253");
+  if (ecu_address > 0xFD) failInput("~ecu_address", std::to_string(ecu_address), "must be a J1939 address 0..253");
+  requirePositive("~pose_timeout", pose_timeout);
+  requirePositive("~robot_speed_limit", robot_speed_limit);
+}
+
+TractorObservation observationAt(const TractorRoute& route, std::size_t segment) {
+  TractorObservation o;
+  int ordinal = -1;
+  const std::size_t last = std::min(segment, route.segments.empty() ? 0 : route.segments.size() - 1);
+  for (std::size_t i = 0; i <= last && i < route.segments.size(); ++i) {
+    const Segment& seg = route.segments[i];
+    if (seg.kind == Segment::Kind::Pass && !seg.points.empty()) {
+      ++ordinal;
+      o.pass_start = {seg.points.front().x, seg.points.front().y};
+      o.pass_end = {seg.points.back().x, seg.points.back().y};
+    }
+  }
+  o.pass_index = std::max(ordinal, 0);
+  return o;
+}
+
+namespace {
+NavigatorOptions validated(const NavigatorOptions& o) {
+  o.validate();
+  return o;
+}
+}  // namespace
+
+Navigator::Navigator(const NavigatorOptions& options, const TractorRoute& route, const VehicleParams& vehicle,
+                     const TrackerParams& tracker, can::CanDriver& bus)
+    : options_(validated(options)),
+      route_(route),
+      follower_(route, vehicle, tracker),
+      bus_(bus),
+      decoder_([&] {
+        can::DecoderOptions d;
+        d.own_address = options.own_address;
+        d.accepted_sources = {options.ecu_address};
+        return d;
+      }()) {
+  updateState();
+}
+
+void Navigator::onPose(const Pose2& estimate, double stamp) {
+  requireFinite("pose.x", estimate.x);
+  requireFinite("pose.y", estimate.y);
+  requireFinite("pose.yaw", estimate.yaw);
+  estimate_ = estimate;
+  pose_stamp_ = stamp;
+  have_pose_ = true;
+}
+
+void Navigator::onCooperation(const CooperationCommand& c) {
+  coop_stop_ = c.stop;
+  coop_reason_ = c.stop ? c.wait_reason : "";
+  follower_.setSpeedLimit(c.speed_limit);
+  follower_.setSpeedSetpoint(c.speed_setpoint ? *c.speed_setpoint : std::numeric_limits<double>::quiet_NaN());
+  if (c.skip_turn_step && follower_.turnState() == 7) follower_.skipTurnStep();
+}
+
+void Navigator::setLocalHold(const std::string& reason) { local_hold_ = reason; }
+
+void Navigator::readBus() {
+  can_frame frame;
+  while (bus_.receive(frame, std::chrono::milliseconds(0))) {
+    const can::DecodeResult r = decoder_.decode(frame);
+    if (!r.ok()) continue;  // counted by the decoder, never applied
+    const std::uint32_t pgn = can::pgnOf(r.frame->message);
+    ++rx_pgn_[pgn];
+    if (const auto* w = std::get_if<can::WheelBasedSpeedDistance>(&r.frame->message)) {
+      ecu_speed_ = w->direction == can::MachineDirection::kReverse ? -w->speed : w->speed;
+    }
+  }
+}
+
+void Navigator::send(const can::IsoMessage& m) {
+  can::Addressing a;
+  a.source = options_.own_address;
+  a.destination = options_.ecu_address;
+  bus_.send(can::encodeFrame(m, a));
+  ++tx_pgn_[can::pgnOf(m)];
+}
+
+void Navigator::tick(double now) {
+  readBus();
+  const double dt = ticked_ ? std::max(0.0, now - last_tick_) : 0.0;
+  last_tick_ = now;
+  ticked_ = true;
+
+  std::string hold;
+  if (!have_pose_) {
+    hold = "no pose estimate";
+  } else if (now - pose_stamp_ > options_.pose_timeout) {
+    hold = "pose estimate stale";
+  } else if (!local_hold_.empty()) {
+    hold = local_hold_;
+  } else if (coop_stop_) {
+    hold = coop_reason_.empty() ? "cooperation stop" : coop_reason_;
+  }
+
+  can::GuidanceSystemCommand steer;
+  can::MachineSelectedSpeedCommand speed;
+  speed.speed_limit = options_.robot_speed_limit;
+  if (!have_pose_) {
+    // Nothing to steer by: ask for standstill, not intending to steer.
+    steer.curvature = 0.0;
+    steer.status = can::CurvatureCommandStatus::kNotIntendedToSteer;
+    speed.speed_setpoint = 0.0;
+    speed.direction = can::MachineDirection::kForward;
+  } else {
+    if (hold.empty()) {
+      follower_.resume();
+    } else {
+      follower_.stop();
+    }
+    const FollowerCommand cmd = follower_.update(estimate_, dt);
+    steer.curvature = std::clamp(cmd.curvature, -8.0, 8.0);
+    steer.status = can::CurvatureCommandStatus::kIntendedToSteer;
+    speed.speed_setpoint = std::min(std::fabs(cmd.speed), options_.robot_speed_limit);
+    const bool reverse = cmd.speed < 0.0 || (cmd.speed == 0.0 && follower_.direction() == Direction::Reverse);
+    speed.direction = reverse ? can::MachineDirection::kReverse : can::MachineDirection::kForward;
+  }
+  send(steer);
+  send(speed);
+  state_.status = hold;
+  updateState();
+}
+
+void Navigator::updateState() {
+  state_.pose = estimate_;
+  state_.speed = ecu_speed_;
+  state_.curvature = follower_.lastCommand().curvature;
+  state_.segment_index = static_cast<int>(follower_.segmentIndex());
+  state_.observation = observationAt(route_, follower_.segmentIndex());
+  state_.observation.pose = estimate_;
+  state_.observation.speed = ecu_speed_;
+  state_.observation.turn_state = follower_.turnState();
+  state_.observation.route_done = follower_.done();
+  state_.swath = route_.segments[follower_.segmentIndex()].swath;
+  state_.turn_state = follower_.turnState();
+  state_.d1 = follower_.distanceToPassEnd();
+  state_.lateral_error = follower_.lateralError();
+  state_.stopped = !state_.status.empty();
+  state_.route_done = follower_.done();
+}
+
+}  // namespace tractor_coop_nav

@@ -176,15 +176,18 @@ void RouteFollower::updateVehicleView(const Pose2& estimate) {
 }
 
 FollowerCommand RouteFollower::update(const Pose2& estimate, double dt) {
-  requireFinite("pose estimate.x", estimate.x);
-  requireFinite("pose estimate.y", estimate.y);
-  requireFinite("pose estimate.yaw", estimate.yaw);
+  // Checked before naming: no strings (heap) on the per-step path when all is well.
+  if (!std::isfinite(estimate.x + estimate.y + estimate.yaw)) {
+    requireFinite("pose estimate.x", estimate.x);
+    requireFinite("pose estimate.y", estimate.y);
+    requireFinite("pose estimate.yaw", estimate.yaw);
+  }
   if (!initialised_) {
     model_delayed_.reset(estimate);
     model_ahead_.reset(estimate);
     initialised_ = true;
   } else {
-    requireNonNegative("follower dt", dt);
+    if (!(dt >= 0.0) || !std::isfinite(dt)) requireNonNegative("follower dt", dt);
     model_delayed_.step(dt);
     model_ahead_.step(dt);
     time_ += dt;

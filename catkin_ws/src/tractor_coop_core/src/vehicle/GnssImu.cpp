@@ -74,7 +74,7 @@ Eigen::Vector2d GnssImuSensor::antennaPosition(const Pose2& base_link) const {
 }
 
 GnssImuMeasurement GnssImuSensor::measure(const Pose2& truth, double elapsed) {
-  requirePositive("gnss elapsed", elapsed);
+  if (!(elapsed > 0.0) || !std::isfinite(elapsed)) requirePositive("gnss elapsed", elapsed);
   // Draw every epoch's samples regardless of status, so a fault does not shift the later noise.
   const double n_x = gaussian();
   const double n_y = gaussian();

@@ -11,6 +11,9 @@ namespace {
 // Times closer than this are the same instant: plant time is a sum of step sizes, so a dead time
 // that is a whole number of steps lands within rounding of a step boundary.
 constexpr double kTimeEps = 1e-9;
+// With a zero speed command, below this the brakes hold the tractor (a first-order lag alone only
+// approaches zero), m/s.
+constexpr double kStandstillSpeed = 0.01;
 
 double sinc(double x) { return std::abs(x) < 1e-6 ? 1.0 - x * x / 6.0 : std::sin(x) / x; }
 }  // namespace
@@ -54,8 +57,9 @@ void VehiclePlant::pushCommand(const Command& c) {
 }
 
 void VehiclePlant::command(double curvature, double speed) {
-  requireFinite("curvature command", curvature);
-  requireFinite("speed command", speed);
+  // Checked before naming: the per-step path must not build strings (heap) when all is well.
+  if (!std::isfinite(curvature)) requireFinite("curvature command", curvature);
+  if (!std::isfinite(speed)) requireFinite("speed command", speed);
   pushCommand({time_, curvature, speed});
 }
 
@@ -69,7 +73,7 @@ void VehiclePlant::activateDue() {
 }
 
 void VehiclePlant::step(double dt) {
-  requireNonNegative("step dt", dt);
+  if (!(dt >= 0.0) || !std::isfinite(dt)) requireNonNegative("step dt", dt);
   const double t_end = time_ + dt;
   for (;;) {
     activateDue();
@@ -113,6 +117,7 @@ void VehiclePlant::integrate(double h) {
     const bool speeding_up = std::abs(v1) > std::abs(v0) && v0 * v1 >= 0.0;
     const double max_dv = (speeding_up ? p.max_accel : p.max_decel) * h;
     v1 = v0 + std::clamp(v1 - v0, -max_dv, max_dv);
+    if (target == 0.0 && std::abs(v1) < kStandstillSpeed) v1 = 0.0;
   }
   speed_ = v1;
   const double ds = 0.5 * (v0 + v1) * h;  // signed distance along body x

@@ -54,6 +54,36 @@ inline double trueLateralError(const Segment& seg, std::size_t first, std::size_
   return best_e;
 }
 
+/// One tractor in the loop, stepped by hand (for tests that intervene mid-run).
+struct ClosedLoopSim {
+  ClosedLoopSim(const TractorRoute& route, const VehicleParams& v, const GnssParams& g, const TrackerParams& t,
+                std::uint64_t seed, double step)
+      : plant(v, route.segments.front().points.front().pose()), sensor(g, seed), follower(route, v, t), dt(step) {}
+  void step() {
+    const GnssImuMeasurement m = sensor.measure(plant.pose(), dt);
+    cmd = follower.update(m.pose, dt);
+    plant.command(cmd.curvature, cmd.speed);
+    plant.step(dt);
+    time += dt;
+  }
+  /// Steps until `pred` holds or `max_time` more seconds have passed; returns whether it held.
+  template <class Pred>
+  bool runUntil(Pred pred, double max_time) {
+    const double end = time + max_time;
+    while (time < end) {
+      if (pred()) return true;
+      step();
+    }
+    return pred();
+  }
+  VehiclePlant plant;
+  GnssImuSensor sensor;
+  RouteFollower follower;
+  double dt;
+  double time = 0.0;
+  FollowerCommand cmd;
+};
+
 struct ClosedLoopResult {
   ErrorStats straight, turn_forward, turn_reverse;
   std::vector<TurnState> commanded_states;  ///< distinct consecutive T_F values commanded

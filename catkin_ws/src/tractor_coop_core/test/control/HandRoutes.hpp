@@ -95,12 +95,29 @@ inline Segment reversingUTurn(const Pose2& a, double w, double r, int swath, dou
   return seg;
 }
 
+/// Forward-only U-turn for w >= 2r (skip-path case): 1, 2, 4 (forward C->D, w - 2r), 5, 8, 9.
+inline Segment forwardUTurn(const Pose2& a, double w, double r, int swath, double speed, double spacing = 0.1) {
+  Segment seg;
+  seg.kind = Segment::Kind::Turn;
+  seg.swath = swath;
+  seg.next_swath = swath + 1;
+  SegmentBuilder b(&seg, a, spacing, speed);
+  b.leg(1.0, 0.0, Direction::Forward, 1);
+  b.leg(0.5 * M_PI * r, 1.0 / r, Direction::Forward, 2);
+  if (w > 2.0 * r) b.leg(w - 2.0 * r, 0.0, Direction::Forward, 4);
+  b.leg(0.5 * M_PI * r, 1.0 / r, Direction::Forward, 5);
+  b.leg(1.0, 0.0, Direction::Forward, 8);
+  b.mark(9);
+  return seg;
+}
+
 /// Pass along +x from (0, 0), the reversing U-turn, and the next pass back along -x at y = w.
-inline TractorRoute passTurnPass(double length, double w, double r, double speed) {
+inline TractorRoute passTurnPass(double length, double w, double r, double speed, bool forward_turn = false) {
   TractorRoute route;
   route.tractor_id = "rt1";
   route.segments.push_back(straightPass({0.0, 0.0, 0.0}, length, 0, speed));
-  route.segments.push_back(reversingUTurn({length, 0.0, 0.0}, w, r, 0, speed));
+  route.segments.push_back(forward_turn ? forwardUTurn({length, 0.0, 0.0}, w, r, 0, speed)
+                                        : reversingUTurn({length, 0.0, 0.0}, w, r, 0, speed));
   const TrajectoryPoint& g = route.segments.back().points.back();
   route.segments.push_back(straightPass({g.x, g.y, g.yaw}, length, 1, speed));
   return route;

@@ -8,6 +8,7 @@ pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 find_program(LCM_GEN lcm-gen REQUIRED)
 find_package(Threads REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -49,13 +50,14 @@ add_library(${PROJECT_NAME}
   src/LinkWatchdog.cpp
   src/LoopbackTransport.cpp
   src/LcmTransport.cpp
-  src/SecureLink.cpp)
+  src/SecureLink.cpp
+  src/LinkConfig.cpp)
 add_dependencies(${PROJECT_NAME} ${PROJECT_NAME}_lcmgen)
 target_include_directories(${PROJECT_NAME} PUBLIC
   ${PROJECT_SOURCE_DIR}/include ${LCM_GEN_INCLUDE_DIR})
 target_include_directories(${PROJECT_NAME} SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME} PUBLIC
-  ${catkin_LIBRARIES} PkgConfig::LCM PkgConfig::SODIUM Threads::Threads)
+  ${catkin_LIBRARIES} PkgConfig::LCM PkgConfig::SODIUM Threads::Threads yaml-cpp)
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)
 set_target_properties(${PROJECT_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -71,6 +73,7 @@ install(TARGETS ${PROJECT_NAME} tractor_coop_keygen
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(FILES ${LCM_GEN_HEADERS} DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION}/tractor_coop_lcm)
 install(FILES ${LCM_TYPES} DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/lcm)
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # Latency benchmark (a timing program, run by scripts/bench, never by the tests).
 file(GLOB LINK_BENCHES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cpp)
@@ -88,11 +91,13 @@ if(CATKIN_ENABLE_TESTING)
     test/envelope_test.cpp
     test/replay_guard_test.cpp
     test/watchdog_test.cpp
-    test/secure_link_test.cpp)
+    test/secure_link_test.cpp
+    test/link_config_test.cpp)
   target_link_libraries(link_unit_test ${PROJECT_NAME} gtest_main)
   add_dependencies(link_unit_test tractor_coop_keygen)
   target_compile_definitions(link_unit_test PRIVATE
-    TRACTOR_COOP_KEYGEN="$<TARGET_FILE:tractor_coop_keygen>")
+    TRACTOR_COOP_KEYGEN="$<TARGET_FILE:tractor_coop_keygen>"
+    TRACTOR_COOP_LINK_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(link_unit_test PRIVATE -Wall -Wextra -Werror)
   # Rogue sender over real LCM UDP multicast on this host (ttl=0).
   catkin_add_gtest(link_lcm_test test/rogue_sender_test.cpp)

@@ -11,6 +11,7 @@
   <!-- Debian: liblcm-dev, liblcm-bin (lcm-gen), libglib2.0-dev (lcm.pc requires glib-2.0) -->
   <depend>lcm</depend>
   <depend>libsodium-dev</depend>
+  <depend>yaml-cpp</depend>
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>
 </package>

@@ -33,7 +33,9 @@ struct Fd {
 }  // namespace
 
 void ensureSodium() {
-  if (sodium_init() < 0) throw std::runtime_error("libsodium: sodium_init() failed");
+  // sodium_init() is idempotent but takes a lock; this runs on every tag computation.
+  static const bool ok = sodium_init() >= 0;
+  if (!ok) throw std::runtime_error("libsodium: sodium_init() failed");
 }
 
 PairingKey::PairingKey(const Bytes& bytes) : bytes_(bytes) {}

@@ -1,6 +1,11 @@
 #include "tractor_coop_core/planning/PlanYaml.hpp"
 
 #include <cmath>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+#include <type_traits>
 #include <limits>
 
 #include "tractor_coop_core/common/Validate.hpp"
@@ -12,24 +17,22 @@ namespace {
 
 constexpr int kFormatVersion = 1;
 
-YAML::Node num(double v) {
-  if (std::isinf(v)) return YAML::Node(v > 0 ? ".inf" : "-.inf");
-  return YAML::Node(numText(v));
+std::string num(double v) {
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  return numText(v);
 }
 
-YAML::Node flowList() {
-  YAML::Node n(YAML::NodeType::Sequence);
-  n.SetStyle(YAML::EmitterStyle::Flow);
-  return n;
+// A double-quoted YAML string (quotes and backslashes escaped).
+std::string quoted(const std::string& text) {
+  std::string q = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') q += '\\';
+    q += c;
+  }
+  return q + "\"";
 }
 
-YAML::Node poseNode(const Pose2& p) {
-  YAML::Node n = flowList();
-  n.push_back(num(p.x));
-  n.push_back(num(p.y));
-  n.push_back(num(p.yaw));
-  return n;
-}
+std::vector<std::string> poseNode(const Pose2& p) { return {num(p.x), num(p.y), num(p.yaw)}; }
 
 // A YAML sequence element as a reader named "<parent>[i]".
 YamlReader item(const YamlReader& parent, const std::string& key, std::size_t i) {
@@ -43,18 +46,31 @@ std::size_t listSize(const YamlReader& r, const std::string& key) {
   return n.size();
 }
 
-std::vector<int> intList(const YamlReader& r, const std::string& key) {
-  std::vector<int> out;
-  for (std::size_t i = 0; i < listSize(r, key); ++i) {
-    const YAML::Node n = r.node()[key][i];
+// Plan columns hold thousands of values: iterate the sequence (linear) instead of indexing it,
+// which yaml-cpp makes quadratic through YamlReader::getDoubles.
+template <typename T>
+std::vector<T> column(const YamlReader& r, const std::string& key, const char* what) {
+  listSize(r, key);
+  const YAML::Node& parent = r.node();
+  const YAML::Node n = parent[key];
+  std::vector<T> out;
+  out.reserve(n.size());
+  std::size_t i = 0;
+  for (YAML::const_iterator it = n.begin(); it != n.end(); ++it, ++i) {
     try {
-      out.push_back(n.as<int>());
+      out.push_back(it->as<T>());
     } catch (const YAML::Exception&) {
-      failInput(r.name(key) + "[" + std::to_string(i) + "]", n.IsScalar() ? n.Scalar() : "<not a scalar>",
-                "must be an integer");
+      failInput(r.name(key) + "[" + std::to_string(i) + "]", it->IsScalar() ? it->Scalar() : "<not a scalar>", what);
     }
+    if constexpr (std::is_floating_point_v<T>) requireFinite(r.name(key) + "[" + std::to_string(i) + "]", out.back());
   }
   return out;
+}
+
+std::vector<int> intList(const YamlReader& r, const std::string& key) { return column<int>(r, key, "must be an integer"); }
+
+std::vector<double> doubleList(const YamlReader& r, const std::string& key) {
+  return column<double>(r, key, "must be a number");
 }
 
 // Like getDouble, but +-inf is allowed (a turn that leaves the field sideways needs an infinite headland).
@@ -69,91 +85,84 @@ double getExtended(const YamlReader& r, const std::string& key) {
 }  // namespace
 
 std::string planToYaml(const Plan& plan) {
-  YAML::Node root;
-  root["plan_format"] = kFormatVersion;
-  root["field"] = fieldSpecToYaml(plan.field.spec());
-  root["planner"] = plan.options.toYaml();
-  root["formation"] = plan.formation;
-  YAML::Node order;
-  YAML::Node passes = flowList();
-  for (int v : plan.order.passes) passes.push_back(v);
-  order["passes"] = passes;
-  order["skip"] = plan.order.skip;
-  YAML::Node narrow(YAML::NodeType::Sequence);
-  for (const auto& j : plan.order.narrow_jumps) {
-    YAML::Node n;
-    n["position"] = j.position;
-    n["from"] = j.from;
-    n["to"] = j.to;
-    n.SetStyle(YAML::EmitterStyle::Flow);
-    narrow.push_back(n);
-  }
-  order["narrow_jumps"] = narrow;
-  root["order"] = order;
-  root["required_headland_depth"] = num(plan.required_headland_depth);
-  root["side_overshoot"] = num(plan.side_overshoot);
-
-  YAML::Node routes(YAML::NodeType::Sequence);
+  // Written by hand: yaml-cpp's emitter costs ~25 us per scalar, over a second for a paper-field
+  // plan. The small config maps still go through the emitter.
+  std::string o;
+  o.reserve(1 << 20);
+  const auto block = [&](const std::string& key, const YAML::Node& node) {
+    YAML::Emitter e;
+    e << node;
+    o += key + ":\n";
+    std::string line;
+    for (const char c : std::string(e.c_str()) + "\n") {
+      if (c != '\n') {
+        line += c;
+      } else if (!line.empty()) {
+        o += "  " + line + "\n";
+        line.clear();
+      }
+    }
+  };
+  const auto flow = [&](const auto& values, const auto& text) {
+    o += '[';
+    bool first = true;
+    for (const auto& v : values) {
+      if (!first) o += ", ";
+      first = false;
+      o += text(v);
+    }
+    o += "]\n";
+  };
+  const auto intOf = [](int v) { return std::to_string(v); };
+  o += "plan_format: " + std::to_string(kFormatVersion) + "\n";
+  block("field", fieldSpecToYaml(plan.field.spec()));
+  block("planner", plan.options.toYaml());
+  o += std::string("formation: ") + (plan.formation ? "true" : "false") + "\n";
+  o += "order:\n  passes: ";
+  flow(plan.order.passes, intOf);
+  o += "  skip: " + std::to_string(plan.order.skip) + "\n";
+  o += "  narrow_jumps: ";
+  flow(plan.order.narrow_jumps, [](const NarrowJump& j) {
+    return "{position: " + std::to_string(j.position) + ", from: " + std::to_string(j.from) +
+           ", to: " + std::to_string(j.to) + "}";
+  });
+  o += "required_headland_depth: " + num(plan.required_headland_depth) + "\n";
+  o += "side_overshoot: " + num(plan.side_overshoot) + "\n";
+  o += "routes:\n";
   for (std::size_t r = 0; r < plan.routes.size(); ++r) {
     const TractorRoute& route = plan.routes[r];
-    YAML::Node rn;
-    rn["tractor_id"] = route.tractor_id;
-    rn["start_pose"] = poseNode(r < plan.start_poses.size() ? plan.start_poses[r] : Pose2{});
-    YAML::Node segs(YAML::NodeType::Sequence);
+    o += "  - tractor_id: " + quoted(route.tractor_id) + "\n";
+    o += "    start_pose: ";
+    flow(poseNode(r < plan.start_poses.size() ? plan.start_poses[r] : Pose2{}), [](const std::string& t) { return t; });
+    o += "    segments:\n";
     for (const Segment& s : route.segments) {
-      YAML::Node sn;
-      sn["kind"] = s.kind == Segment::Kind::Pass ? "pass" : "turn";
-      sn["swath"] = s.swath;
-      sn["next_swath"] = s.next_swath;
-      YAML::Node x = flowList(), y = flowList(), yaw = flowList(), k = flowList(), sv = flowList(), tf = flowList(),
-                 dir = flowList(), v = flowList();
-      for (const TrajectoryPoint& p : s.points) {
-        x.push_back(num(p.x));
-        y.push_back(num(p.y));
-        yaw.push_back(num(p.yaw));
-        k.push_back(num(p.curvature));
-        sv.push_back(num(p.s));
-        tf.push_back(p.turn_state);
-        dir.push_back(static_cast<int>(p.direction));
-        v.push_back(num(p.speed));
-      }
-      sn["x"] = x;
-      sn["y"] = y;
-      sn["yaw"] = yaw;
-      sn["curvature"] = k;
-      sn["s"] = sv;
-      sn["turn_state"] = tf;
-      sn["direction"] = dir;
-      sn["speed"] = v;
-      segs.push_back(sn);
+      o += std::string("      - kind: ") + (s.kind == Segment::Kind::Pass ? "pass" : "turn") + "\n";
+      o += "        swath: " + std::to_string(s.swath) + "\n";
+      o += "        next_swath: " + std::to_string(s.next_swath) + "\n";
+      const auto column = [&](const char* key, const auto& field) {
+        o += std::string("        ") + key + ": ";
+        flow(s.points, field);
+      };
+      column("x", [](const TrajectoryPoint& p) { return num(p.x); });
+      column("y", [](const TrajectoryPoint& p) { return num(p.y); });
+      column("yaw", [](const TrajectoryPoint& p) { return num(p.yaw); });
+      column("curvature", [](const TrajectoryPoint& p) { return num(p.curvature); });
+      column("s", [](const TrajectoryPoint& p) { return num(p.s); });
+      column("turn_state", [](const TrajectoryPoint& p) { return std::to_string(p.turn_state); });
+      column("direction", [](const TrajectoryPoint& p) { return std::to_string(static_cast<int>(p.direction)); });
+      column("speed", [](const TrajectoryPoint& p) { return num(p.speed); });
     }
-    rn["segments"] = segs;
-    routes.push_back(rn);
   }
-  root["routes"] = routes;
-
-  YAML::Node turns(YAML::NodeType::Sequence);
+  o += plan.turns.empty() ? "turns: []\n" : "turns:\n";
   for (const TurnSummary& t : plan.turns) {
-    YAML::Node n;
-    n["tractor_id"] = t.tractor_id;
-    n["from_swath"] = t.from_swath;
-    n["to_swath"] = t.to_swath;
-    n["type"] = turnTypeName(t.type);
-    n["spacing"] = num(t.spacing);
-    n["length"] = num(t.length);
-    n["duration"] = num(t.duration);
-    n["reverse_length"] = num(t.reverse_length);
-    n["max_curvature"] = num(t.max_curvature);
-    n["required_headland_depth"] = num(t.required_headland_depth);
-    n["side_overshoot"] = num(t.side_overshoot);
-    n.SetStyle(YAML::EmitterStyle::Flow);
-    turns.push_back(n);
+    o += "  - {tractor_id: " + quoted(t.tractor_id) + ", from_swath: " + std::to_string(t.from_swath) +
+         ", to_swath: " + std::to_string(t.to_swath) + ", type: " + turnTypeName(t.type) +
+         ", spacing: " + num(t.spacing) + ", length: " + num(t.length) + ", duration: " + num(t.duration) +
+         ", reverse_length: " + num(t.reverse_length) + ", max_curvature: " + num(t.max_curvature) +
+         ", required_headland_depth: " + num(t.required_headland_depth) +
+         ", side_overshoot: " + num(t.side_overshoot) + "}\n";
   }
-  root["turns"] = turns;
-
-  YAML::Emitter out;
-  out << root;
-  return std::string(out.c_str()) + "\n";
+  return o;
 }
 
 Plan planFromYaml(const std::string& text) {
@@ -206,8 +215,8 @@ Plan planFromYaml(const std::string& text) {
       }
       seg.swath = sn.getInt("swath");
       seg.next_swath = sn.getInt("next_swath");
-      const auto x = sn.getDoubles("x"), y = sn.getDoubles("y"), yaw = sn.getDoubles("yaw"),
-                 k = sn.getDoubles("curvature"), sv = sn.getDoubles("s"), v = sn.getDoubles("speed");
+      const auto x = doubleList(sn, "x"), y = doubleList(sn, "y"), yaw = doubleList(sn, "yaw"),
+                 k = doubleList(sn, "curvature"), sv = doubleList(sn, "s"), v = doubleList(sn, "speed");
       const auto tf = intList(sn, "turn_state"), dir = intList(sn, "direction");
       for (const auto& [key, size] : std::vector<std::pair<std::string, std::size_t>>{
                {"y", y.size()}, {"yaw", yaw.size()}, {"curvature", k.size()}, {"s", sv.size()},
@@ -256,10 +265,11 @@ Plan planFromYaml(const std::string& text) {
 }
 
 Plan planFromYamlFile(const std::string& file) {
-  const YamlReader r = YamlReader::fromFile(file);
-  YAML::Emitter e;
-  e << r.node();
-  return planFromYaml(e.c_str());
+  std::ifstream in(file);
+  if (!in) failInput("plan file", file, "cannot be opened");
+  std::stringstream text;
+  text << in.rdbuf();
+  return planFromYaml(text.str());
 }
 
 }  // namespace tractor_coop

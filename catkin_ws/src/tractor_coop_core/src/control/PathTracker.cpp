@@ -12,6 +12,14 @@ namespace {
 constexpr double kDegToRad = M_PI / 180.0;
 constexpr double kDegenerate2 = 1e-12;  // squared length below which a piece has no direction, m^2
 
+// Wraps to [-pi, pi) an angle already within a few turns of it (sums and differences of wrapped
+// angles): two compares instead of wrapAngle's fmod on the per-step path.
+inline double wrapNear(double a) {
+  if (!(std::abs(a) < 20.0)) return wrapAngle(a);  // far off (or not finite): the general version
+  while (a >= M_PI) a -= 2.0 * M_PI;
+  while (a < -M_PI) a += 2.0 * M_PI;
+  return a;
+}
 double dirSign(Direction d) { return d == Direction::Forward ? 1.0 : -1.0; }
 }  // namespace
 
@@ -183,12 +191,12 @@ const PathProjection& PathTracker::project(const Pose2& pose, double speed) {
     const double bx = sgn * dx / len, by = sgn * dy / len;
     const double ex = p.x() - (a.x + t * dx), ey = p.y() - (a.y + t * dy);
     r.lateral_error = -ex * by + ey * bx;
-    r.yaw_ref = wrapAngle(a.yaw + t_in * wrapAngle(b.yaw - a.yaw));
+    r.yaw_ref = wrapNear(a.yaw + t_in * wrapNear(b.yaw - a.yaw));
     r.speed_ref = std::max(a.speed, b.speed);
     r.turn_state = b.turn_state;
     r.direction = b.direction;
   }
-  r.heading_error = wrapAngle(pose.yaw - r.yaw_ref);
+  r.heading_error = wrapNear(pose.yaw - r.yaw_ref);
   r.remaining = pts[last_].s - r.s;
   r.curvature_ref = previewCurvature(r.s + std::abs(speed) * params_.curvature_preview_time);
   return r;
@@ -203,7 +211,7 @@ double PathTracker::steer(double travel_sign) const {
   // Reversing flips the sign of the heading that closes a lateral error and of the heading loop.
   const double desired = -sgn * std::clamp(std::atan(k_lateral_ * e), -params_.max_approach_angle,
                                            params_.max_approach_angle);
-  return ff - sgn * k_heading_ * wrapAngle(proj_.heading_error - desired);
+  return ff - sgn * k_heading_ * wrapNear(proj_.heading_error - desired);
 }
 
 double PathTracker::steer(const Pose2& pose) {

@@ -13,6 +13,14 @@ constexpr double kTimeEps = 1e-9;
 constexpr double kMovingSpeed = 0.05;  // m/s: below this the travel direction comes from the plan
 constexpr double kStoppedSpeed = 1e-3;  // m/s: the vehicle model counts as standing still
 
+// Wraps to [-pi, pi) an angle already within a few turns of it (sums and differences of wrapped
+// angles): two compares instead of wrapAngle's fmod on the per-step path.
+inline double wrapNear(double a) {
+  if (!(std::abs(a) < 20.0)) return wrapAngle(a);  // far off (or not finite): the general version
+  while (a >= M_PI) a -= 2.0 * M_PI;
+  while (a < -M_PI) a += 2.0 * M_PI;
+  return a;
+}
 double dirSign(Direction d) { return d == Direction::Forward ? 1.0 : -1.0; }
 
 VehicleParams withoutDeadTime(VehicleParams p) {
@@ -24,11 +32,16 @@ void validateRoute(const TractorRoute& route) {
   if (route.segments.empty()) failInput("route " + route.tractor_id + ".segments", "<empty>", "needs a segment");
   for (std::size_t k = 0; k < route.segments.size(); ++k) {
     const Segment& seg = route.segments[k];
-    const std::string sname = "route " + route.tractor_id + ".segments[" + std::to_string(k) + "]";
-    if (seg.points.empty()) failInput(sname + ".points", "<empty>", "needs at least one point");
+    auto sname = [&] { return "route " + route.tractor_id + ".segments[" + std::to_string(k) + "]"; };
+    if (seg.points.empty()) failInput(sname() + ".points", "<empty>", "needs at least one point");
     for (std::size_t i = 0; i < seg.points.size(); ++i) {
       const TrajectoryPoint& q = seg.points[i];
-      const std::string pname = sname + ".points[" + std::to_string(i) + "]";
+      const bool finite = std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.yaw) &&
+                          std::isfinite(q.curvature) && std::isfinite(q.s) && std::isfinite(q.speed);
+      const bool ok = finite && q.speed >= 0.0 && q.turn_state >= 0 && q.turn_state <= 9 &&
+                      (i == 0 || q.s >= seg.points[i - 1].s);
+      if (ok) continue;  // names are built only for the error message (routes have 1e4+ points)
+      const std::string pname = sname() + ".points[" + std::to_string(i) + "]";
       requireFinite(pname + ".x", q.x);
       requireFinite(pname + ".y", q.y);
       requireFinite(pname + ".yaw", q.yaw);
@@ -38,10 +51,8 @@ void validateRoute(const TractorRoute& route) {
       if (q.turn_state < 0 || q.turn_state > 9) {
         failInput(pname + ".turn_state", std::to_string(q.turn_state), "must be 0 (working) or 1..9");
       }
-      if (i > 0 && q.s < seg.points[i - 1].s) {
-        failInput(pname + ".s", formatValue(q.s),
-                  "must not be below the previous point's s = " + formatValue(seg.points[i - 1].s));
-      }
+      failInput(pname + ".s", formatValue(q.s),
+                "must not be below the previous point's s = " + formatValue(seg.points[i - 1].s));
     }
   }
 }
@@ -201,7 +212,7 @@ FollowerCommand RouteFollower::update(const Pose2& estimate, double dt) {
     const double dx = mu.x - md.x, dy = mu.y - md.y;
     const Eigen::Vector2d rel(c * dx + s * dy, -s * dx + c * dy);
     const Eigen::Vector2d p = estimate.toMap(rel);
-    predicted_ = {p.x(), p.y(), wrapAngle(estimate.yaw + (mu.yaw - md.yaw))};
+    predicted_ = {p.x(), p.y(), wrapNear(estimate.yaw + (mu.yaw - md.yaw))};
   } else {
     predicted_ = estimate;
   }

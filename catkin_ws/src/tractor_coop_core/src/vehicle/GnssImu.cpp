@@ -8,6 +8,14 @@ namespace tractor_coop {
 
 namespace {
 constexpr double kDegToRad = M_PI / 180.0;
+// Wraps to [-pi, pi) an angle already within a few turns of it (sums and differences of wrapped
+// angles): two compares instead of wrapAngle's fmod on the per-step path.
+inline double wrapNear(double a) {
+  if (!(std::abs(a) < 20.0)) return wrapAngle(a);  // far off (or not finite): the general version
+  while (a >= M_PI) a -= 2.0 * M_PI;
+  while (a < -M_PI) a += 2.0 * M_PI;
+  return a;
+}
 }
 
 void GnssParams::validate(const std::string& name) const {
@@ -106,7 +114,7 @@ GnssImuMeasurement GnssImuSensor::measure(const Pose2& truth, double elapsed) {
   GnssImuMeasurement m;
   m.fix = fix_;
   m.antenna = antennaPosition(truth) + pos_noise;
-  const double yaw = wrapAngle(truth.yaw + params_.heading_bias + params_.heading_noise_std * n_h);
+  const double yaw = wrapNear(truth.yaw + params_.heading_bias + params_.heading_noise_std * n_h);
   // Back from the antenna to base_link with the measured heading (the navigator knows no better).
   const Pose2 at_antenna{m.antenna.x(), m.antenna.y(), yaw};
   const Eigen::Vector2d base = at_antenna.toMap({-params_.antenna_offset.x(), -params_.antenna_offset.y()});

@@ -15,7 +15,20 @@ constexpr double kTimeEps = 1e-9;
 // approaches zero), m/s.
 constexpr double kStandstillSpeed = 0.01;
 
-double sinc(double x) { return std::abs(x) < 1e-6 ? 1.0 - x * x / 6.0 : std::sin(x) / x; }
+// Wraps to [-pi, pi) an angle already within a few turns of it (sums and differences of wrapped
+// angles): two compares instead of wrapAngle's fmod on the per-step path.
+inline double wrapNear(double a) {
+  if (!(std::abs(a) < 20.0)) return wrapAngle(a);  // far off (or not finite): the general version
+  while (a >= M_PI) a -= 2.0 * M_PI;
+  while (a < -M_PI) a += 2.0 * M_PI;
+  return a;
+}
+// sin(x) / x. Per sub-step |x| = |curvature * ds| / 2 is below 0.01, where the series is exact to
+// rounding (next term x^6 / 5040 < 2e-16), saving a sine per step.
+double sinc(double x) {
+  const double x2 = x * x;
+  return std::abs(x) < 1e-2 ? 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0) : std::sin(x) / x;
+}
 }  // namespace
 
 VehiclePlant::VehiclePlant(const VehicleParams& params, const Pose2& start) : params_(params), pose_(start) {
@@ -128,7 +141,7 @@ void VehiclePlant::integrate(double h) {
   const double mid = pose_.yaw + 0.5 * dyaw;
   pose_.x += chord * std::cos(mid);
   pose_.y += chord * std::sin(mid);
-  pose_.yaw = wrapAngle(pose_.yaw + dyaw);
+  pose_.yaw = wrapNear(pose_.yaw + dyaw);
   odometer_ += std::abs(ds);
 }
 

@@ -95,7 +95,9 @@ void Navigator::readBus() {
 void Navigator::send(const can::IsoMessage& m) {
   can::Addressing a;
   a.source = options_.own_address;
-  a.destination = options_.ecu_address;
+  // PDU1 PGNs (PF < 240) are addressed to the ECU, PDU2 ones are broadcast by definition.
+  const std::uint32_t pf = (can::pgnOf(m) >> 8) & 0xFF;
+  a.destination = pf < 240 ? options_.ecu_address : can::kGlobalAddress;
   bus_.send(can::encodeFrame(m, a));
   ++tx_pgn_[can::pgnOf(m)];
 }

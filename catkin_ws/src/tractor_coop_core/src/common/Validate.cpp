@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 namespace tractor_coop {
 
@@ -15,6 +16,9 @@ std::string formatValue(double value) {
   for (int prec = 1; prec <= 17; ++prec) {
     char shorter[64];
     std::snprintf(shorter, sizeof(shorter), "%.*g", prec, value);
+    // Exponent form only for very small or large magnitudes ("20", not "2e+01").
+    const bool plain_range = std::fabs(value) >= 1e-4 && std::fabs(value) < 1e15;
+    if (plain_range && std::strchr(shorter, 'e') != nullptr) continue;
     if (std::strtod(shorter, nullptr) == value) return shorter;
   }
   return buf;

@@ -37,3 +37,11 @@ TEST(Pose2, WrapAngle) {
   EXPECT_NEAR(wrapAngle(-M_PI / 2), -M_PI / 2, 1e-12);
   EXPECT_NEAR(wrapAngle(2 * M_PI + 0.1), 0.1, 1e-12);
 }
+
+TEST(Validate, FormatsValuesShortAndPlain) {
+  EXPECT_EQ(formatValue(20.0), "20");
+  EXPECT_EQ(formatValue(-2.5), "-2.5");
+  EXPECT_EQ(formatValue(0.1), "0.1");
+  EXPECT_EQ(formatValue(1e-7), "1e-07");
+  EXPECT_EQ(formatValue(123456.0), "123456");
+}

@@ -1,9 +1,10 @@
 cmake_minimum_required(VERSION 3.10)
 project(tractor_coop_can)
 
-# The codec/driver library is plain C++17 on <linux/can.h>; it uses only the core's error type
-# (tractor_coop::InvalidInput) and validation helpers, never ROS.
-find_package(catkin REQUIRED COMPONENTS tractor_coop_core)
+# The library (codec, drivers, candump logger, EcuStub) is plain C++17 on <linux/can.h> and the
+# core (InvalidInput, validation, VehiclePlant); it links the core only, never ROS. Only the
+# ecu_stub node links roscpp.
+find_package(catkin REQUIRED COMPONENTS tractor_coop_core roscpp geometry_msgs tractor_coop_ros)
 find_package(Threads REQUIRED)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -32,10 +33,17 @@ add_library(${PROJECT_NAME}
   src/LoopbackCanBus.cpp
   src/SocketCanDriver.cpp
 )
-target_link_libraries(${PROJECT_NAME} ${catkin_LIBRARIES} Threads::Threads)
+target_link_libraries(${PROJECT_NAME} ${tractor_coop_core_LIBRARIES} Threads::Threads)
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)
 set_target_properties(${PROJECT_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# The simulated tractor ECU node (thin ROS wrapper around EcuStub).
+add_executable(ecu_stub nodes/ecu_stub_node.cpp)
+target_link_libraries(ecu_stub ${PROJECT_NAME} ${catkin_LIBRARIES})
+add_dependencies(ecu_stub ${catkin_EXPORTED_TARGETS})
+target_compile_options(ecu_stub PRIVATE -Wall -Wextra -Werror)
+
+install(TARGETS ecu_stub RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS ${PROJECT_NAME}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
@@ -46,4 +54,11 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(can_test ${CAN_TESTS})
   target_link_libraries(can_test ${PROJECT_NAME} gtest_main)
   target_compile_options(can_test PRIVATE -Wall -Wextra -Werror)
+
+  # The ecu_stub node against a navigator stand-in on a loopback bus.
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(ecu_stub_rostest test/ecu_stub.test test/ecu_stub_rostest.cpp)
+  target_link_libraries(ecu_stub_rostest ${PROJECT_NAME} ${catkin_LIBRARIES})
+  target_compile_options(ecu_stub_rostest PRIVATE -Wall -Wextra -Werror)
+  add_dependencies(ecu_stub_rostest ecu_stub)
 endif()

@@ -1,0 +1,158 @@
+// ecu_stub: the tractor ECU in simulation. Drives a VehiclePlant from the navigator's CAN commands
+// (loopback bus or SocketCAN), reports over CAN, and publishes the simulated GNSS/IMU pose.
+// Parameters and topics: docs/can.md.
+#include <geometry_msgs/PoseStamped.h>
+#include <ros/ros.h>
+
+#include <memory>
+
+#include "tractor_coop_can/CandumpLogger.hpp"
+#include "tractor_coop_can/EcuStub.hpp"
+#include "tractor_coop_can/LoopbackCanBus.hpp"
+#include "tractor_coop_can/SocketCanDriver.hpp"
+#include "tractor_coop_core/common/YamlRead.hpp"
+#include "tractor_coop_core/vehicle/GnssImu.hpp"
+#include "tractor_coop_core/vehicle/VehicleParams.hpp"
+#include "tractor_coop_core/vehicle/VehiclePlant.hpp"
+#include "tractor_coop_ros/Conversions.hpp"
+#include "tractor_coop_ros/Params.hpp"
+#include "tractor_coop_ros/SimAcknowledger.hpp"
+
+namespace {
+
+using tractor_coop_ros::optionalParam;
+using tractor_coop_ros::requireParam;
+namespace can = tractor_coop::can;
+
+/// Everything the node needs, read and validated before anything is opened or published.
+struct NodeOptions {
+  std::string driver;  ///< "loopback" or "socketcan"
+  std::string bus;
+  can::LoopbackOptions loopback;
+  tractor_coop::VehicleParams vehicle;
+  tractor_coop::GnssParams gnss;
+  tractor_coop::Pose2 start;
+  int seed = 1;
+  double cycle_period = 0.01;
+  can::EcuStubOptions ecu;
+  std::string frame_id;
+  std::string candump_log;
+};
+
+std::uint8_t readAddress(const ros::NodeHandle& pnh, const std::string& name, int fallback) {
+  const int v = optionalParam<int>(pnh, name, fallback);
+  if (v < 0 || v > 253) tractor_coop::failInput(pnh.resolveName(name), std::to_string(v), "must be a node address 0..253");
+  return static_cast<std::uint8_t>(v);
+}
+
+NodeOptions readOptions(const ros::NodeHandle& pnh) {
+  NodeOptions o;
+  o.driver = optionalParam<std::string>(pnh, "driver", "loopback");
+  if (o.driver != "loopback" && o.driver != "socketcan") {
+    tractor_coop::failInput(pnh.resolveName("driver"), "'" + o.driver + "'", "must be 'loopback' or 'socketcan'");
+  }
+  o.bus = requireParam<std::string>(pnh, "bus");
+  o.loopback.directory = optionalParam<std::string>(pnh, "bus_directory", o.loopback.directory);
+  const auto config = tractor_coop::YamlReader::fromFile(requireParam<std::string>(pnh, "tractor_config"));
+  o.vehicle = tractor_coop::VehicleParams::fromYaml(config);
+  o.gnss = tractor_coop::GnssParams::fromYaml(config);
+  o.start.x = tractor_coop::requireFinite(pnh.resolveName("start_x"), optionalParam<double>(pnh, "start_x", 0.0));
+  o.start.y = tractor_coop::requireFinite(pnh.resolveName("start_y"), optionalParam<double>(pnh, "start_y", 0.0));
+  o.start.yaw = tractor_coop::requireFinite(pnh.resolveName("start_yaw"), optionalParam<double>(pnh, "start_yaw", 0.0));
+  o.seed = optionalParam<int>(pnh, "seed", 1);
+  o.cycle_period = tractor_coop::requireInRange(pnh.resolveName("cycle_period"),
+                                                optionalParam<double>(pnh, "cycle_period", 0.01), 0.001, 0.1);
+  o.ecu.ecu_address = readAddress(pnh, "ecu_address", can::kTractorEcuAddress);
+  o.ecu.navigator_address = readAddress(pnh, "navigator_address", can::kNavigatorAddress);
+  o.ecu.command_timeout = tractor_coop::requirePositive(pnh.resolveName("command_timeout"),
+                                                        optionalParam<double>(pnh, "command_timeout", 0.3));
+  o.ecu.validate(pnh.resolveName(""));
+  o.frame_id = optionalParam<std::string>(pnh, "frame_id", "map");
+  o.candump_log = optionalParam<std::string>(pnh, "candump_log", "");
+  return o;
+}
+
+/// Owns the bus, the plant, the sensor model and the ROS handles; one timer runs the ECU cycle.
+class EcuStubNode {
+ public:
+  EcuStubNode(ros::NodeHandle& nh, const NodeOptions& o)
+      : options_(o), plant_(o.vehicle, o.start), sensor_(o.gnss, static_cast<std::uint64_t>(o.seed)),
+        ack_(nh, o.cycle_period) {
+    if (o.driver == "socketcan") {
+      bus_ = std::make_unique<can::SocketCanDriver>(o.bus);
+    } else {
+      bus_ = std::make_unique<can::LoopbackCanDriver>(o.bus, o.loopback);
+    }
+    bus_->open();  // CanDriverError names the interface: fatal before anything is published
+    ecu_ = std::make_unique<can::EcuStub>(*bus_, plant_, o.ecu);
+    if (!o.candump_log.empty()) {
+      // candump interface names are [A-Za-z0-9_-]: a loopback bus name may contain '.'.
+      std::string iface = o.bus.substr(0, 15);
+      for (char& c : iface) {
+        if (c == '.') c = '_';
+      }
+      logger_ = std::make_unique<can::CandumpLogger>(o.candump_log, iface);
+      ecu_->setFrameTap([this](const can_frame& f) { logger_->log(f); });
+    }
+    gnss_pub_ = nh.advertise<geometry_msgs::PoseStamped>("gnss/pose", 10);
+    truth_pub_ = nh.advertise<geometry_msgs::PoseStamped>("ground_truth/pose", 10);
+    timer_ = nh.createTimer(ros::Duration(o.cycle_period), &EcuStubNode::cycle, this);
+    ROS_INFO("ecu_stub: %s bus '%s', ECU 0x%02X, navigator 0x%02X, command timeout %.3f s", o.driver.c_str(),
+             o.bus.c_str(), o.ecu.ecu_address, o.ecu.navigator_address, o.ecu.command_timeout);
+  }
+
+ private:
+  void cycle(const ros::TimerEvent& event) {
+    const double dt = last_.isZero() ? options_.cycle_period : (event.current_expected - last_).toSec();
+    last_ = event.current_expected;
+    if (dt > 0.0) ecu_->step(dt);
+    if (ecu_->counters().totalRejected() != rejected_) {
+      rejected_ = ecu_->counters().totalRejected();
+      ROS_WARN_THROTTLE(5.0, "ecu_stub: %llu CAN frames rejected so far (not applied)",
+                        static_cast<unsigned long long>(rejected_));
+    }
+    if (ecu_->commandsLost() && !was_lost_ && had_commands_) ROS_WARN("ecu_stub: navigator commands lost: stopping");
+    had_commands_ = had_commands_ || !ecu_->commandsLost();
+    was_lost_ = ecu_->commandsLost();
+    if (plant_.time() >= next_gnss_) {
+      publish(gnss_pub_, sensor_.measure(plant_.pose()).pose, event.current_expected);
+      publish(truth_pub_, plant_.pose(), event.current_expected);
+      while (next_gnss_ <= plant_.time()) next_gnss_ += options_.gnss.period;
+    }
+    if (logger_) logger_->flush();
+    ack_.done(event.current_expected);
+  }
+
+  void publish(ros::Publisher& pub, const tractor_coop::Pose2& pose, const ros::Time& stamp) {
+    geometry_msgs::PoseStamped msg;
+    msg.header.stamp = stamp;
+    msg.header.frame_id = options_.frame_id;
+    msg.pose = tractor_coop_ros::toPose3d(pose);
+    pub.publish(msg);
+  }
+
+  NodeOptions options_;
+  tractor_coop::VehiclePlant plant_;
+  tractor_coop::GnssImuSensor sensor_;
+  std::unique_ptr<can::CanDriver> bus_;
+  std::unique_ptr<can::EcuStub> ecu_;
+  std::unique_ptr<can::CandumpLogger> logger_;
+  tractor_coop_ros::SimAcknowledger ack_;
+  ros::Publisher gnss_pub_, truth_pub_;
+  ros::Timer timer_;
+  ros::Time last_;
+  double next_gnss_ = 0.0;
+  std::uint64_t rejected_ = 0;
+  bool was_lost_ = true;
+  bool had_commands_ = false;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return tractor_coop_ros::runNode(argc, argv, "ecu_stub", [](ros::NodeHandle& nh, ros::NodeHandle& pnh) {
+    const NodeOptions options = readOptions(pnh);
+    EcuStubNode node(nh, options);
+    ros::spin();
+  });
+}

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "tractor_coop_core/common/Validate.hpp"
@@ -9,8 +10,19 @@
 namespace tractor_coop {
 namespace {
 
-// JSON has no NaN/inf: a missing figure is null.
-std::string num(double v) { return std::isfinite(v) ? formatValue(v) : "null"; }
+// JSON has no NaN/inf: a missing figure is null. Otherwise the shortest text that reads back as the
+// same double, in plain decimal notation where that is not absurdly long (7200, not 7.2e+03).
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  const double a = std::fabs(v);
+  if (v != 0.0 && (a < 1e-6 || a >= 1e15)) return formatValue(v);
+  char buf[64];
+  for (int decimals = 0; decimals <= 20; ++decimals) {
+    std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
+    if (std::strtod(buf, nullptr) == v) return buf;
+  }
+  return formatValue(v);
+}
 
 std::string str(const std::string& s) {
   std::string o = "\"";

@@ -1,5 +1,6 @@
 #include "tractor_coop_core/sim/Scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -40,16 +41,21 @@ std::string toString(ScenarioOptions::Mode mode) {
 
 void SimOptions::validate(const std::string& name) const {
   requireInRange(name + ".dt", dt, 1e-4, 0.1);
-  requirePositive(name + ".coop_period", coop_period);
-  if (!isMultiple(coop_period, dt))
-    failInput(name + ".coop_period", formatValue(coop_period),
+  requirePositive(name + ".nav_period", nav_period);
+  if (!isMultiple(nav_period, dt))
+    failInput(name + ".nav_period", formatValue(nav_period),
               "must be a whole multiple of " + name + ".dt = " + formatValue(dt));
+  requirePositive(name + ".coop_period", coop_period);
+  if (!isMultiple(coop_period, nav_period))
+    failInput(name + ".coop_period", formatValue(coop_period),
+              "must be a whole multiple of " + name + ".nav_period = " + formatValue(nav_period));
   requirePositive(name + ".time_limit", time_limit);
   requirePositive(name + ".record_period", record_period);
   if (!isMultiple(record_period, dt))
     failInput(name + ".record_period", formatValue(record_period),
               "must be a whole multiple of " + name + ".dt = " + formatValue(dt));
   requireNonNegative(name + ".moving_speed", moving_speed);
+  if (park_out >= 0.0) requireInRange(name + ".park_out", park_out, 0.0, 50.0);
 }
 
 std::string resolveConfigPath(const std::string& param, const std::string& name, const std::string& base_dir,
@@ -76,6 +82,8 @@ TractorConfig loadTractorConfig(const std::string& param, const std::string& id,
   if (file_id != id) failInput(param, file, "holds tractor id '" + file_id + "', expected '" + id + "'");
   c.footprint = TractorFootprint::fromYaml(doc.child("footprint"));
   c.vehicle = VehicleParams::fromYaml(doc);
+  c.gnss = GnssParams::fromYaml(doc);
+  c.tracker = TrackerParams::fromYaml(doc);
   return c;
 }
 
@@ -91,6 +99,11 @@ void ScenarioOptions::validate() const {
     cooperation.validate("cooperation");
   }
   sim.validate("sim");
+  plan.validate();
+  const double r_vehicle = std::max(rt1.vehicle.min_turn_radius, mode == Mode::Formation ? rt2.vehicle.min_turn_radius : 0.0);
+  if (plan.min_turn_radius < r_vehicle)
+    failInput("plan.min_turn_radius", formatValue(plan.min_turn_radius),
+              "is below the tractors' minimum turning radius " + formatValue(r_vehicle) + " m");
 }
 
 ScenarioOptions ScenarioOptions::fromFile(const std::string& file, const std::string& config_dir) {
@@ -103,7 +116,7 @@ ScenarioOptions ScenarioOptions::fromFile(const std::string& file, const std::st
 
 ScenarioOptions ScenarioOptions::fromYaml(const YamlReader& r, const std::string& base_dir,
                                           const std::string& config_dir) {
-  r.rejectUnknownKeys({"name", "description", "mode", "field", "plan", "tractors", "formation", "cooperation", "sim"});
+  r.rejectUnknownKeys({"name", "description", "mode", "field", "planner", "baseline_planner", "tractors", "formation", "cooperation", "sim"});
   ScenarioOptions s;
   s.name = r.getString("name");
   s.description = r.getString("description", "");
@@ -125,9 +138,6 @@ ScenarioOptions ScenarioOptions::fromYaml(const YamlReader& r, const std::string
     s.field = Field::fromYaml(r.child("field"));
   }
 
-  s.plan = r.has("plan") ? r.child("plan").node() : YAML::Node(YAML::NodeType::Map);
-  s.plan_path = r.name("plan");
-
   const YamlReader tractors = r.child("tractors");
   tractors.rejectUnknownKeys({"rt1", "rt2"});
   s.rt1 = loadTractorConfig(tractors.name("rt1"), "rt1",
@@ -141,17 +151,29 @@ ScenarioOptions ScenarioOptions::fromYaml(const YamlReader& r, const std::string
     failInput(tractors.name("rt2"), tractors.getString("rt2"), "must be absent in single mode");
   }
 
+  const YamlReader plan = optionalChild(r, "planner");
+  s.plan = PlanOptions::fromYaml(plan);
+  if (s.mode == Mode::Formation && !plan.has("longitudinal_spacing")) s.plan.longitudinal_spacing = s.formation.set_spacing;
+  YAML::Node merged = YAML::Clone(plan.node());
+  if (r.has("baseline_planner")) {
+    const YamlReader overlay = r.child("baseline_planner");
+    for (const auto& kv : overlay.node()) merged[kv.first.as<std::string>()] = YAML::Clone(kv.second);
+  }
+  s.baseline_plan = PlanOptions::fromYaml(YamlReader(merged, r.has("baseline_planner") ? r.name("baseline_planner") : plan.path()));
+
   const YamlReader sim = optionalChild(r, "sim");
-  sim.rejectUnknownKeys({"seed", "dt", "coop_period", "time_limit", "record_period", "moving_speed", "baseline"});
+  sim.rejectUnknownKeys({"seed", "dt", "nav_period", "coop_period", "time_limit", "record_period", "moving_speed", "baseline", "park_out"});
   const int seed = sim.getInt("seed", 1);
   if (seed < 0) failInput(sim.name("seed"), std::to_string(seed), "must be >= 0");
   s.sim.seed = static_cast<std::uint64_t>(seed);
   s.sim.dt = sim.getDouble("dt", s.sim.dt);
+  s.sim.nav_period = sim.getDouble("nav_period", s.sim.nav_period);
   s.sim.coop_period = sim.getDouble("coop_period", s.sim.coop_period);
   s.sim.time_limit = sim.getDouble("time_limit", s.sim.time_limit);
   s.sim.record_period = sim.getDouble("record_period", s.sim.record_period);
   s.sim.moving_speed = sim.getDouble("moving_speed", s.sim.moving_speed);
   s.sim.baseline = sim.getBool("baseline", s.mode == Mode::Formation);
+  s.sim.park_out = sim.getDouble("park_out", s.sim.park_out);
   s.sim.validate(sim.path());
   s.validate();
   return s;
@@ -164,6 +186,7 @@ ScenarioOptions ScenarioOptions::singleBaseline() const {
   s.mode = Mode::Single;
   s.rt2 = TractorConfig{};
   s.sim.baseline = false;
+  s.plan = baseline_plan;
   return s;
 }
 

@@ -6,10 +6,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include "tractor_coop_core/common/YamlRead.hpp"
+#include "tractor_coop_core/control/PathTracker.hpp"
 #include "tractor_coop_core/coop/FormationController.hpp"
 #include "tractor_coop_core/coop/TurningCooperation.hpp"
+#include "tractor_coop_core/planning/CoveragePlanner.hpp"
 #include "tractor_coop_core/planning/Field.hpp"
 #include "tractor_coop_core/safety/TractorFootprint.hpp"
+#include "tractor_coop_core/vehicle/GnssImu.hpp"
 #include "tractor_coop_core/vehicle/VehicleParams.hpp"
 
 namespace tractor_coop {
@@ -21,17 +24,24 @@ struct TractorConfig {
   YAML::Node document;         ///< the whole file, for the sensor and tracker options
   TractorFootprint footprint;  ///< `footprint:` (safety zone)
   VehicleParams vehicle;       ///< `type` + `vehicle:`
+  GnssParams gnss;             ///< `gnss:`
+  TrackerParams tracker;       ///< `tracker:`
 };
 
 /// Fixed-step loop settings of the batch simulator.
 struct SimOptions {
   std::uint64_t seed = 1;       ///< sensor noise seed (rt2 uses seed + 1)
   double dt = 0.02;             ///< s, plant / follower step
-  double coop_period = 0.1;     ///< s, cooperation cycle (10 Hz, like the server node); multiple of dt
+  double nav_period = 0.1;      ///< s, GNSS epoch and route-follower cycle (10 Hz navigator); multiple of dt
+  double coop_period = 0.1;     ///< s, cooperation cycle (10 Hz, like the server node); multiple of nav_period
   double time_limit = 7200.0;   ///< s, a run still going then is a failure
   double record_period = 0.5;   ///< s, time-series sampling; multiple of dt
   double moving_speed = 0.05;   ///< m/s, |v| above which a tractor counts as moving (both-moving checks)
   bool baseline = true;         ///< formation mode: also run the single-tractor plan for E_w
+  /// m RT1 drives on straight past the end of its last pass into the headland, so RT2 can finish
+  /// its last pass beside it (on adjacent swaths the 2.3 m zones overlap sideways). < 0: computed as
+  /// rt1.l_rear + rt2.l_front + zone limit + hysteresis + 0.5 m. Formation mode only.
+  double park_out = -1.0;
 
   /// Throws InvalidInput naming "<name>.<field>".
   void validate(const std::string& name = "sim") const;
@@ -47,8 +57,13 @@ struct ScenarioOptions {
   std::string file;             ///< the scenario file ("" if built in code)
   Mode mode = Mode::Formation;
   Field field;
-  YAML::Node plan;              ///< the `plan:` map, read by planning's PlanOptions::fromYaml
-  std::string plan_path = "plan";
+  /// The `planner:` map (planning's PlanOptions). In formation mode longitudinal_spacing defaults to
+  /// formation.set_spacing, so RT2 starts at the spacing the controller keeps.
+  PlanOptions plan;
+  /// Planner options of the single-tractor baseline: `planner:` overlaid with `baseline_planner:`
+  /// (e.g. require_turns_inside: false where the single tractor's adjacent U-turn at the field's
+  /// first swath swings beyond the side edge).
+  PlanOptions baseline_plan;
   TractorConfig rt1;
   TractorConfig rt2;            ///< unused in single mode
   FormationOptions formation;
@@ -59,7 +74,7 @@ struct ScenarioOptions {
   void validate() const;
 
   /// Reads a scenario file. Keys: name, description, mode (formation | single), field (a file whose
-  /// root has `field:`, or an inline field map), plan {...}, tractors {rt1: FILE, rt2: FILE},
+  /// root has `field:`, or an inline field map), planner {...}, baseline_planner {...}, tractors {rt1: FILE, rt2: FILE},
   /// formation {...}, cooperation {...}, sim {...}. Relative file names are tried against the
   /// scenario's directory first, then against `config_dir` (default: the scenario directory's parent,
   /// i.e. the repo's config/). Unknown keys are errors.

@@ -1,0 +1,116 @@
+// tractor_coop_batch: runs one scenario in the deterministic batch simulator and writes
+// metrics.json and timeseries.csv into the output directory.
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "tractor_coop_core/common/Validate.hpp"
+#include "tractor_coop_core/sim/BatchSimulator.hpp"
+
+namespace {
+
+void usage(std::ostream& out) {
+  out << "usage: tractor_coop_batch --scenario FILE --out DIR [--config-dir DIR] [--seed N] [--no-baseline]\n"
+         "Runs the scenario to the end and writes DIR/metrics.json and DIR/timeseries.csv.\n"
+         "Relative file names in the scenario are looked up next to it, then in --config-dir\n"
+         "(default: the scenario directory's parent). Exit 0 on a complete run without collision or\n"
+         "deadlock, 1 on a failed run (metrics are still written), 2 on bad usage or input.\n";
+}
+
+bool makeDir(const std::string& dir) {
+  std::string partial;
+  for (std::size_t i = 0; i <= dir.size(); ++i) {
+    if (i == dir.size() || dir[i] == '/') {
+      if (!partial.empty() && ::mkdir(partial.c_str(), 0775) != 0 && errno != EEXIST) return false;
+    }
+    if (i < dir.size()) partial += dir[i];
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scenario_file, out_dir, config_dir;
+  long seed = -1;
+  bool no_baseline = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* opt) -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "tractor_coop_batch: " << opt << " needs a value\n";
+        usage(std::cerr);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--scenario") {
+      scenario_file = value("--scenario");
+    } else if (a == "--out") {
+      out_dir = value("--out");
+    } else if (a == "--config-dir") {
+      config_dir = value("--config-dir");
+    } else if (a == "--seed") {
+      const std::string s = value("--seed");
+      char* end = nullptr;
+      seed = std::strtol(s.c_str(), &end, 10);
+      if (s.empty() || *end != '\0' || seed < 0) {
+        std::cerr << "tractor_coop_batch: --seed = " << s << ": must be an integer >= 0\n";
+        return 2;
+      }
+    } else if (a == "--no-baseline") {
+      no_baseline = true;
+    } else if (a == "-h" || a == "--help") {
+      usage(std::cout);
+      return 0;
+    } else {
+      std::cerr << "tractor_coop_batch: unknown argument " << a << "\n";
+      usage(std::cerr);
+      return 2;
+    }
+  }
+  if (scenario_file.empty() || out_dir.empty()) {
+    usage(std::cerr);
+    return 2;
+  }
+  try {
+    tractor_coop::ScenarioOptions scenario = tractor_coop::ScenarioOptions::fromFile(scenario_file, config_dir);
+    if (seed >= 0) scenario.sim.seed = static_cast<std::uint64_t>(seed);
+    if (no_baseline) scenario.sim.baseline = false;
+    const tractor_coop::RunResult result = tractor_coop::runWithBaseline(scenario);
+    if (!makeDir(out_dir)) {
+      std::cerr << "tractor_coop_batch: --out = " << out_dir << ": cannot create (" << std::strerror(errno) << ")\n";
+      return 2;
+    }
+    {
+      std::ofstream json(out_dir + "/metrics.json");
+      tractor_coop::writeMetricsJson(json, result.metrics);
+      std::ofstream csv(out_dir + "/timeseries.csv");
+      tractor_coop::writeTimeSeriesCsv(csv, result.series, scenario.mode == tractor_coop::ScenarioOptions::Mode::Formation ? 2 : 1);
+      if (!json || !csv) {
+        std::cerr << "tractor_coop_batch: writing into " << out_dir << " failed\n";
+        return 2;
+      }
+    }
+    const tractor_coop::RunMetrics& m = result.metrics;
+    std::cout << m.scenario << ": total " << m.total_time << " s";
+    for (const auto& t : m.tractors) std::cout << ", " << t.id << " wait/turn " << t.mean_wait_per_turn << " s";
+    if (m.mode == "formation")
+      std::cout << ", E_w " << m.efficiency_improvement << ", min zone " << m.min_zone_distance << " m";
+    std::cout << (m.failure.empty() ? "" : ", FAILED: " + m.failure) << "\n";
+    const bool ok = m.failure.empty() && !m.collision && !m.deadlock && m.coverage_ok && !m.limit_violated_moving;
+    return ok ? 0 : 1;
+  } catch (const tractor_coop::InvalidInput& e) {
+    std::cerr << "tractor_coop_batch: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "tractor_coop_batch: error: " << e.what() << "\n";
+    return 2;
+  }
+}

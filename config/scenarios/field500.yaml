@@ -1,0 +1,11 @@
+# Paper, "Conclusion": the adjacent-turn formation on 500 m rows improves the efficiency by 92.5 %.
+name: field500
+description: adjacent turns, rectangle model, 12 m spacing, 500 m rows
+mode: formation
+field: {type: rectangle, row_length: 500.0, swaths: 12, swath_width: 2.2, headland_depth: 7.0}
+planner: {order: adjacent}
+baseline_planner: {require_turns_inside: false}  # the single tractor's first adjacent U-turn reaches 0.7 m beyond the side edge
+tractors: {rt1: tractors/rt1.yaml, rt2: tractors/rt2.yaml}
+formation: {set_spacing: 12.0}
+cooperation: {safety_model: rectangle, zone_limit_rectangle: 0.5}
+sim: {seed: 1, time_limit: 14400.0}

@@ -1,5 +1,7 @@
 #include "tractor_coop_core/coop/Observation.hpp"
 
+#include <cmath>
+
 #include "tractor_coop_core/common/Validate.hpp"
 
 namespace tractor_coop {
@@ -9,6 +11,7 @@ void TractorObservation::validate(const std::string& name) const {
   requireFinite(name + ".pose.y", pose.y);
   requireFinite(name + ".pose.yaw", pose.yaw);
   requireFinite(name + ".speed", speed);
+  if (!std::isnan(intended_speed)) requireFinite(name + ".intended_speed", intended_speed);
   if (pass_index < 0) failInput(name + ".pass_index", std::to_string(pass_index), "must be >= 0");
   if (turn_state < 0 || turn_state > 9) {
     failInput(name + ".turn_state", std::to_string(turn_state), "must be 0 (working) or a turn state 1..9");

@@ -1,5 +1,6 @@
 #include "tractor_coop_core/coop/TurningCooperation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -14,6 +15,12 @@ int routeProgress(const TractorObservation& o) { return 2 * o.pass_index + (o.tu
 
 void addReason(std::string& reasons, const std::string& reason) {
   reasons += reasons.empty() ? reason : "; " + reason;
+}
+
+// Straight-line extrapolation at a signed speed (negative: reversing), heading kept.
+Pose2 extrapolate(const Pose2& pose, double speed, double t) {
+  const Eigen::Vector2d p = pose.position() + speed * t * pose.heading();
+  return {p.x(), p.y(), pose.yaw};
 }
 
 std::string fmt(double v) {
@@ -48,6 +55,7 @@ void CooperationOptions::validate(const std::string& name) const {
   // A rectangle distance is never negative, so a negative limit would never stop anything.
   requireNonNegative(name + ".zone_limit_rectangle", zone_limit_rectangle);
   requireNonNegative(name + ".zone_hysteresis", zone_hysteresis);
+  requireNonNegative(name + ".prediction_horizon", prediction_horizon);
   requireFinite(name + ".rt2_d2_limit", rt2_d2_limit);
   requirePositive(name + ".rt1_wait_limit", rt1_wait_limit);
   requireInRange(name + ".parallel_tolerance", parallel_tolerance, 0.0, 1.5707963267948966);
@@ -55,13 +63,14 @@ void CooperationOptions::validate(const std::string& name) const {
 }
 
 CooperationOptions CooperationOptions::fromYaml(const YamlReader& r, double set_spacing) {
-  r.rejectUnknownKeys({"safety_model", "zone_limit_rectangle", "zone_limit_circle", "zone_hysteresis", "rt2_d2_limit",
+  r.rejectUnknownKeys({"safety_model", "zone_limit_rectangle", "zone_limit_circle", "zone_hysteresis", "prediction_horizon", "rt2_d2_limit",
                        "rt1_wait_limit", "release_rt1_wait_on_zone_block", "parallel_tolerance", "deadlock"});
   CooperationOptions o;
   if (r.has("safety_model")) o.model = parseSafetyModel(r.getString("safety_model"), r.name("safety_model"));
   o.zone_limit_rectangle = r.getDouble("zone_limit_rectangle", o.zone_limit_rectangle);
   o.zone_limit_circle = r.getDouble("zone_limit_circle", o.zone_limit_circle);
   o.zone_hysteresis = r.getDouble("zone_hysteresis", o.zone_hysteresis);
+  o.prediction_horizon = r.getDouble("prediction_horizon", o.prediction_horizon);
   o.rt2_d2_limit = r.getDouble("rt2_d2_limit", o.rt2_d2_limit);
   o.rt1_wait_limit = r.getDouble("rt1_wait_limit", set_spacing);
   o.release_rt1_wait_on_zone_block = r.getBool("release_rt1_wait_on_zone_block", o.release_rt1_wait_on_zone_block);
@@ -93,9 +102,30 @@ CooperationOutput TurningCooperation::step(double dt, const TractorObservation& 
   const double limit = options_.zoneLimit();
   st.zone_limit = limit;
   st.zone_distance = zoneDistance(options_.model, rt1.pose, fp1_, rt2.pose, fp2_);
+  st.predicted_zone_distance = st.zone_distance;
+  // Candidate speeds for the prediction: the observed one, and the intended one (it leads by the
+  // dead time and says where a waiting RT2 would go if let go), except for an RT1 we hold.
+  double v1[2] = {rt1.speed, rt1.speed};
+  double v2[2] = {rt2.speed, rt2.speed};
+  if (!std::isnan(rt1.intended_speed) && !rt1_was_stopped_) v1[1] = rt1.intended_speed;
+  if (!std::isnan(rt2.intended_speed)) v2[1] = rt2.intended_speed;
+  if (options_.prediction_horizon > 0.0) {
+    constexpr int kSamples = 4;  // t = H/4 .. H: 2.5 m of travel at 3.0 km/h over 3 s -> ~0.6 m steps
+    for (int i = 1; i <= kSamples; ++i) {
+      const double t = options_.prediction_horizon * i / kSamples;
+      for (double a : v1) {
+        for (double b : v2) {
+          st.predicted_zone_distance =
+              std::min(st.predicted_zone_distance, zoneDistance(options_.model, extrapolate(rt1.pose, a, t), fp1_,
+                                                                extrapolate(rt2.pose, b, t), fp2_));
+        }
+      }
+    }
+  }
   st.robot_distance = (rt1.pose.position() - rt2.pose.position()).norm();
   st.geometry = formationGeometry(rt1.pass_start, rt1.pass_end, rt1.pose.position(), rt2.pose.position());
-  const bool zone_too_close = st.zone_distance < limit;
+  const double zone = st.predicted_zone_distance;
+  const bool zone_too_close = zone < limit;
 
   bool stop1 = false;
   bool stop2 = false;
@@ -113,15 +143,15 @@ CooperationOutput TurningCooperation::step(double dt, const TractorObservation& 
   // Stop-and-wait on the zone distance (steps 1-3 and any time): RT2 yields, with hysteresis so it
   // does not chatter at the limit.
   if (!rt2.route_done) {
-    rt2_zone_hold_ = rt2_zone_hold_ ? st.zone_distance <= limit + options_.zone_hysteresis : zone_too_close;
+    rt2_zone_hold_ = rt2_zone_hold_ ? zone <= limit + options_.zone_hysteresis : zone_too_close;
   } else {
     rt2_zone_hold_ = false;
   }
   if (rt2_zone_hold_) {
     stop2 = true;
     st.rt2_held_by_zone = true;
-    addReason(why2, "zone distance " + fmt(st.zone_distance) + " m below " + fmt(limit) + " m (" +
-                        toString(options_.model) + ")");
+    addReason(why2, "zone distance " + fmt(st.zone_distance) + " m (predicted " + fmt(zone) + " m) below " +
+                        fmt(limit) + " m (" + toString(options_.model) + ")");
   }
 
   bool formation_now = false;
@@ -167,12 +197,20 @@ CooperationOutput TurningCooperation::step(double dt, const TractorObservation& 
 
     // Step 1: RT2 stops near its pass end while RT1 is still on (or just leaving) the same pass,
     // i.e. T_F < 4, the part of RT1's turn that may reverse towards RT2 (T_F 3).
+    // Predicted like the zone distance, so that RT2 comes to rest near the limit instead of
+    // overshooting it by its dead time and braking distance (2.4 m at 3 km/h with 1.8 s).
     if (same_pass && rt1.turn_state < 4) {
       const double d2 = signedDistanceToPassEnd(rt2.pass_start, rt2.pass_end, rt2.pose.position());
-      if (d2 < options_.rt2_d2_limit) {
+      double d2_predicted = d2;
+      for (double v : v2) {
+        const Pose2 ahead = extrapolate(rt2.pose, v, options_.prediction_horizon);
+        d2_predicted = std::min(d2_predicted, signedDistanceToPassEnd(rt2.pass_start, rt2.pass_end, ahead.position()));
+      }
+      if (d2_predicted < options_.rt2_d2_limit) {
         stop2 = true;
-        addReason(why2, "step 1: d2 = " + fmt(d2) + " m below " + fmt(options_.rt2_d2_limit) + " m while RT1 T_F = " +
-                            std::to_string(rt1.turn_state) + " < 4");
+        addReason(why2, "step 1: d2 = " + fmt(d2) + " m (predicted " + fmt(d2_predicted) + " m) below " +
+                            fmt(options_.rt2_d2_limit) + " m while RT1 T_F = " + std::to_string(rt1.turn_state) +
+                            " < 4");
       }
     }
 
@@ -201,6 +239,7 @@ CooperationOutput TurningCooperation::step(double dt, const TractorObservation& 
   out.rt1.wait_reason = why1;
   out.rt2.wait_reason = why2;
   rt2_was_stopped_ = stop2;
+  rt1_was_stopped_ = stop1;
 
   // Deadlock detector: neither tractor moved for the timeout -> fail loudly.
   const bool dead = deadlock_.update(dt, rt1.pose.position(), rt2.pose.position(), rt1.route_done, rt2.route_done);
@@ -214,6 +253,9 @@ CooperationOutput TurningCooperation::step(double dt, const TractorObservation& 
                       std::to_string(rt2.pass_index) + " T_F " + std::to_string(rt2.turn_state) + " at (" +
                       fmt(rt2.pose.x) + ", " + fmt(rt2.pose.y) + ") waiting: '" + why2 +
                       "', zone distance " + fmt(st.zone_distance) + " m)";
+    if (rt1.route_done && !rt2.route_done && st.rt2_held_by_zone) {
+      msg += ": RT1 finished inside RT2's way; its route must end clear of RT2's last pass";
+    }
     if (options_.deadlock.throw_on_deadlock) throw DeadlockError(msg);
     out.rt1.stop = true;
     out.rt2.stop = true;

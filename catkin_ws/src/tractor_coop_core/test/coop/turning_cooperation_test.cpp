@@ -99,9 +99,13 @@ class ByModel : public ::testing::TestWithParam<SafetyModel> {};
 TEST_P(ByModel, Step1RT2StopsAtD2LimitWhileRT1TurnStateBelow4) {
   TurningCooperation coop(coopOptions(GetParam()), pOnly(), kRT1, kRT2);
   const Pose2 rt1_in_headland{106, 8, kPi / 2};
+  auto rt2At = [](double x) {  // standing, so the prediction equals the current position
+    TractorObservation o = obs({x, 1.1, 0}, 0, 0, rt2Pass(0));
+    o.speed = 0.0;
+    return o;
+  };
   // d2 = 2.5 m: RT2 keeps working.
-  CooperationOutput out =
-      coop.step(0.1, obs(rt1_in_headland, 0, 2, rt1Pass(0)), obs({97.5, 1.1, 0}, 0, 0, rt2Pass(0)));
+  CooperationOutput out = coop.step(0.1, obs(rt1_in_headland, 0, 2, rt1Pass(0)), rt2At(97.5));
   EXPECT_EQ(out.status.step, CoopStep::RT1Turning);
   EXPECT_GT(out.status.zone_distance, out.status.zone_limit + 0.1);  // the zone rule is not what acts here
   EXPECT_FALSE(out.rt2.stop);
@@ -109,15 +113,33 @@ TEST_P(ByModel, Step1RT2StopsAtD2LimitWhileRT1TurnStateBelow4) {
   EXPECT_FALSE(out.rt2.speed_setpoint.has_value());  // formation suspended: plan speed
 
   for (TurnState tf : {1, 2, 3}) {  // d2 = 1.5 m < 2 m and T_F < 4: RT2 waits
-    out = coop.step(0.1, obs(rt1_in_headland, 0, tf, rt1Pass(0)), obs({98.5, 1.1, 0}, 0, 0, rt2Pass(0)));
+    out = coop.step(0.1, obs(rt1_in_headland, 0, tf, rt1Pass(0)), rt2At(98.5));
     EXPECT_TRUE(out.rt2.stop) << "T_F " << tf;
-    EXPECT_TRUE(contains(out.rt2.wait_reason, "step 1: d2 = 1.500 m below 2.000 m")) << out.rt2.wait_reason;
+    EXPECT_TRUE(contains(out.rt2.wait_reason, "step 1: d2 = 1.500 m (predicted 1.500 m) below 2.000 m")) << out.rt2.wait_reason;
     EXPECT_FALSE(out.rt1.stop);
   }
   // RT1 reaches T_F 4: RT2 continues (step 2).
-  out = coop.step(0.1, obs(rt1_in_headland, 0, 4, rt1Pass(0)), obs({98.5, 1.1, 0}, 0, 0, rt2Pass(0)));
+  out = coop.step(0.1, obs(rt1_in_headland, 0, 4, rt1Pass(0)), rt2At(98.5));
   EXPECT_EQ(out.status.step, CoopStep::TurningTogether);
   EXPECT_FALSE(out.rt2.stop) << out.rt2.wait_reason;
+}
+
+TEST_P(ByModel, Step1PredictsD2SoRT2StopsBeforeItsLimitNotBeyond) {
+  CooperationOptions o = coopOptions(GetParam());
+  o.prediction_horizon = 2.5;
+  const TractorObservation rt1 = obs({106, 8, kPi / 2}, 0, 2, rt1Pass(0));
+  TractorObservation rt2 = obs({95.0, 1.1, 0}, 0, 0, rt2Pass(0));  // d2 = 5 m
+  rt2.speed = 0.5;
+  rt2.intended_speed = 0.8;  // 2.5 s ahead at 0.8 m/s: d2 = 3 m, still clear
+  TurningCooperation coop(o, pOnly(), kRT1, kRT2);
+  EXPECT_FALSE(coop.step(0.1, rt1, rt2).rt2.stop);
+  rt2.intended_speed = 1.4;  // 2.5 s ahead at 1.4 m/s: d2 = 1.5 m < 2 m
+  CooperationOutput out = coop.step(0.1, rt1, rt2);
+  EXPECT_TRUE(out.rt2.stop);
+  EXPECT_TRUE(contains(out.rt2.wait_reason, "step 1: d2 = 5.000 m (predicted 1.500 m)")) << out.rt2.wait_reason;
+  o.prediction_horizon = 0.0;
+  TurningCooperation current_only(o, pOnly(), kRT1, kRT2);
+  EXPECT_FALSE(current_only.step(0.1, rt1, rt2).rt2.stop);
 }
 
 TEST_P(ByModel, Step2RT2StopsAndWaitsWhileZonesTooClose) {
@@ -187,6 +209,49 @@ TEST_P(ByModel, NoSkipUnlessRT2WasAlreadyWaitingAndZonesTooClose) {
   out = cycle(limit + 1.0);
   EXPECT_FALSE(out.rt1.skip_turn_step);
   EXPECT_FALSE(out.rt2.stop);
+}
+
+TEST_P(ByModel, PredictionStopsRT2BeforeTheGapCloses) {
+  const SafetyModel model = GetParam();
+  CooperationOptions o = coopOptions(model);
+  o.prediction_horizon = 2.5;
+  const double limit = o.zoneLimit();
+  // RT1 standing, RT2 closing in at 0.5 m/s with 1.0 m of clearance: 2.5 s * 0.5 m/s = 1.25 m ahead
+  // the gap is -0.25 m, so with the default horizon RT2 is stopped now, while the gap is still 1.0 m.
+  TractorObservation rt1 = obs({150, 20, 0}, 0, 5, rt1Pass(0));
+  rt1.speed = 0.0;
+  TractorObservation rt2 = obs({150.0 - centreGapFor(model, limit + 1.0), 20, 0}, 0, 1, rt2Pass(0));
+  rt2.speed = 0.5;
+  TurningCooperation predictive(o, pOnly(), kRT1, kRT2);
+  CooperationOutput out = predictive.step(0.1, rt1, rt2);
+  EXPECT_NEAR(out.status.zone_distance, limit + 1.0, 1e-9);
+  EXPECT_NEAR(out.status.predicted_zone_distance, limit - 0.25, 1e-9);
+  EXPECT_TRUE(out.rt2.stop);
+  EXPECT_TRUE(contains(out.rt2.wait_reason, "predicted")) << out.rt2.wait_reason;
+
+  o.prediction_horizon = 0.0;  // current distance only
+  TurningCooperation current_only(o, pOnly(), kRT1, kRT2);
+  out = current_only.step(0.1, rt1, rt2);
+  EXPECT_DOUBLE_EQ(out.status.predicted_zone_distance, out.status.zone_distance);
+  EXPECT_FALSE(out.rt2.stop);
+
+  // Reversing away is no reason to stop.
+  rt2.speed = -0.5;
+  TurningCooperation away(coopOptions(model), pOnly(), kRT1, kRT2);
+  EXPECT_FALSE(away.step(0.1, rt1, rt2).rt2.stop);
+}
+
+TEST_P(ByModel, PredictionLetsRT1SkipItsReverseLegBeforeTheGapCloses) {
+  const SafetyModel model = GetParam();
+  TurningCooperation coop(coopOptions(model), pOnly(), kRT1, kRT2);
+  const double limit = coop.options().zoneLimit();
+  // RT1 reversing (T_F 7) at 0.5 m/s towards a standing RT2, 1.0 m of clearance now.
+  TractorObservation rt1 = obs({150, 20, 0}, 0, 7, rt1Pass(0));
+  rt1.speed = -0.5;
+  TractorObservation rt2 = obs({150.0 - centreGapFor(model, limit + 1.0), 20, 0}, 0, 0, rt2Pass(0));
+  rt2.speed = 0.0;
+  EXPECT_TRUE(coop.step(0.1, rt1, rt2).rt2.stop);          // RT2 told to wait
+  EXPECT_TRUE(coop.step(0.1, rt1, rt2).rt1.skip_turn_step);  // and RT1 abandons the reverse leg
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, ByModel, ::testing::Values(SafetyModel::Rectangle, SafetyModel::Circle),
@@ -289,6 +354,24 @@ TEST(TurningCooperation, FinishedTractorsStopAndBothFinishedIsNoDeadlock) {
   for (int i = 0; i < 200; ++i) out = coop.step(0.1, rt1, rt2);  // 20 s standing, timeout 5 s
   EXPECT_EQ(out.status.step, CoopStep::Done);
   EXPECT_FALSE(out.status.deadlocked);
+}
+
+TEST(TurningCooperation, DeadlockMessageSaysWhenAFinishedRT1BlocksRT2) {
+  // Adjacent 2.2 m swaths and 2.3 m wide zones: RT2 cannot come alongside an RT1 parked at the end.
+  TractorObservation rt1 = obs({7, 25.3, kPi}, 5, 0, rt1Pass(5));
+  rt1.route_done = true;
+  const TractorObservation rt2 = obs({11, 23.1, kPi}, 5, 0, rt2Pass(5));
+  CooperationOptions o = coopOptions(SafetyModel::Rectangle);
+  o.deadlock.timeout = 1.0;
+  TurningCooperation coop(o, pOnly(), kRT1, kRT2);
+  coop.step(0.5, rt1, rt2);
+  coop.step(0.5, rt1, rt2);
+  try {
+    coop.step(0.5, rt1, rt2);
+    FAIL() << "no DeadlockError";
+  } catch (const DeadlockError& e) {
+    EXPECT_TRUE(contains(e.what(), "RT1 finished inside RT2's way")) << e.what();
+  }
 }
 
 TEST(TurningCooperation, DeadlockDetectorFailsTheRunLoudly) {

@@ -21,6 +21,10 @@ namespace tractor_coop {
 struct TractorObservation {
   Pose2 pose;                       ///< base_link in the map frame
   double speed = 0.0;               ///< signed speed, m/s (< 0 while reversing)
+  /// Signed speed the tractor would drive now if the cooperation did not stop it: the plan's (or
+  /// formation's) speed with the current leg's direction, m/s. It leads the observed speed by the
+  /// actuator dead time, so the zone prediction uses it. NaN = unknown (observed speed only).
+  double intended_speed = std::numeric_limits<double>::quiet_NaN();
   int pass_index = 0;               ///< 0-based ordinal of the pass in this tractor's own route
   TurnState turn_state = kWorking;  ///< T_F: 0 working, 1..9 headland turn states
   bool route_done = false;          ///< the follower finished its last pass
@@ -28,8 +32,8 @@ struct TractorObservation {
   Eigen::Vector2d pass_end{1.0, 0.0};    ///< (x0', y0') of the pass, map frame
 
   bool turning() const { return turn_state != kWorking; }
-  /// Throws InvalidInput naming "<name>.<field>" for non-finite values, T_F outside 0..9, a negative
-  /// pass index or a pass shorter than 1 mm.
+  /// Throws InvalidInput naming "<name>.<field>" for non-finite values (intended_speed may be NaN),
+  /// T_F outside 0..9, a negative pass index or a pass shorter than 1 mm.
   void validate(const std::string& name) const;
 };
 

@@ -32,6 +32,11 @@ struct CooperationOptions {
   double zone_limit_rectangle = 0.5;  ///< m: RT2 waits while the rectangle zone distance is below
   double zone_limit_circle = 0.0;     ///< m: the circle model's limit (Eq. 2: safe while > 0)
   double zone_hysteresis = 0.1;       ///< m: a waiting RT2 resumes above limit + hysteresis
+  /// s: the zone rule also looks this far ahead, both tractors extrapolated straight at their observed
+  /// and at their intended speed (TractorObservation::intended_speed), so that RT2 is stopped before
+  /// the gap closes rather than after: a stop takes the actuator dead time (about 1.8 s in the paper)
+  /// plus braking (half of 0.83 / 0.4 s from 3 km/h at 0.4 m/s^2): 2.85 s -> 3 s. 0 = current only.
+  double prediction_horizon = 3.0;
   double rt2_d2_limit = 2.0;          ///< m: step 1, RT2 stops when its distance to the pass end is below
   double rt1_wait_limit = 12.0;       ///< m: step 3, RT1 waits beyond d3 - d1 > limit (= set spacing)
   /// Step 3 would deadlock if RT2 is held by the zone rule because of the waiting RT1: then RT1 is
@@ -44,7 +49,7 @@ struct CooperationOptions {
   double zoneLimit() const;
   void validate(const std::string& name = "cooperation") const;
   /// Keys safety_model ("circle" | "rectangle"), zone_limit_rectangle, zone_limit_circle,
-  /// zone_hysteresis, rt2_d2_limit, rt1_wait_limit (default: set_spacing),
+  /// zone_hysteresis, prediction_horizon, rt2_d2_limit, rt1_wait_limit (default: set_spacing),
   /// release_rt1_wait_on_zone_block, parallel_tolerance, deadlock {...}. All optional. Validated.
   static CooperationOptions fromYaml(const YamlReader& r, double set_spacing);
 };
@@ -53,6 +58,7 @@ struct CooperationOptions {
 struct CooperationStatus {
   CoopStep step = CoopStep::Formation;
   double zone_distance = 0.0;   ///< m, the selected model's zone distance (circle: may be < 0)
+  double predicted_zone_distance = 0.0;  ///< m, minimum over the prediction horizon (<= zone_distance)
   double zone_limit = 0.0;      ///< m, the selected model's limit
   double robot_distance = 0.0;  ///< m, between the observed positions (the paper's "distance between robots")
   FormationGeometry geometry;   ///< Eq. 13 along RT1's current pass
@@ -78,8 +84,8 @@ struct CooperationOutput {
 /// pass k of RT2. Each cycle it classifies the two observations into a step and decides:
 ///  - formation (both working on the same pass): Eq. 14 speeds;
 ///  - step 1: RT2 stops while d2 < rt2_d2_limit and RT1 has not passed T_F 4 of the same turn;
-///  - always: RT2 stops while the zone distance is below the model's limit (resumes above limit +
-///    hysteresis);
+///  - always: RT2 stops while the zone distance, now or predicted within prediction_horizon, is
+///    below the model's limit (resumes above limit + hysteresis);
 ///  - deadlock avoidance: RT2 already waiting, RT1 in T_F 7 and zones too close -> RT1 skips to T_F 8
 ///    (once per turn);
 ///  - step 3: RT1 on its next pass stops once d3 - d1 > rt1_wait_limit until RT2 is on that pass;
@@ -107,6 +113,7 @@ class TurningCooperation {
   DeadlockDetector deadlock_;
   bool rt2_zone_hold_ = false;
   bool rt2_was_stopped_ = false;
+  bool rt1_was_stopped_ = false;
   bool formation_was_active_ = false;
   int skip_issued_for_pass_ = -1;
 };

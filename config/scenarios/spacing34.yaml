@@ -1,10 +1,12 @@
+# Turn speed 1.9 km/h (calibrated): RT1's adjacent 9-state turn then lasts about 53 s in closed
+# loop, cusps and dead time included (paper: 52.3 s). See docs/reproduction.md.
 # Paper, "Work efficiency": adjacent turns with a 34 m set spacing (Fig. 14): neither tractor stops,
 # 17.23 min, "almost 100 %" improvement over one tractor.
 name: spacing34
 description: adjacent turns, rectangle model, 34 m longitudinal spacing
 mode: formation
 field: fields/paper.yaml
-planner: {order: adjacent}
+planner: {order: adjacent, turn_speed_kmh: 1.9}
 baseline_planner: {require_turns_inside: false}  # the single tractor's first adjacent U-turn reaches 0.7 m beyond the side edge
 tractors: {rt1: tractors/rt1.yaml, rt2: tractors/rt2.yaml}
 formation: {set_spacing: 34.0}

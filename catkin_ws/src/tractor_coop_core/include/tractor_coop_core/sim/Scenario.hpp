@@ -31,7 +31,7 @@ struct TractorConfig {
 /// Fixed-step loop settings of the batch simulator.
 struct SimOptions {
   std::uint64_t seed = 1;       ///< sensor noise seed (rt2 uses seed + 1)
-  double dt = 0.02;             ///< s, plant / follower step
+  double dt = 0.05;             ///< s, plant step and metrics sampling (the plant sub-steps at <= 0.05 s anyway)
   double nav_period = 0.1;      ///< s, GNSS epoch and route-follower cycle (10 Hz navigator); multiple of dt
   double coop_period = 0.1;     ///< s, cooperation cycle (10 Hz, like the server node); multiple of nav_period
   double time_limit = 7200.0;   ///< s, a run still going then is a failure

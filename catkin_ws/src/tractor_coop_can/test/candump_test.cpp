@@ -123,7 +123,7 @@ TEST(Candump, Log2longRejectsAMalformedLine) {
     out << "(1700000000.000000) can0 123#00\nnot a candump line\n";
   }
   int rc = 0;
-  run("/usr/bin/log2long < '" + path + "'", &rc);
+  run("/usr/bin/log2long < '" + path + "' 2>&1", &rc);
   EXPECT_NE(rc, 0);
   std::remove(path.c_str());
 }

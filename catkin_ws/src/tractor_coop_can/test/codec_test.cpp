@@ -409,3 +409,33 @@ TEST(Filters, SocketCanSemantics) {
   EXPECT_FALSE(passesFilters(err, acceptAllFilters()));
   EXPECT_FALSE(passesFilters(gsc, {}));
 }
+
+TEST(PublishedVectors, AgIsoStackGuidanceTestFrames) {
+  // The frames AgIsoStack++'s test/guidance_tests.cpp (ListenOnlyModeAndDecoding) feeds its decoder,
+  // bytes worked out from its inputs. Guidance System Command from SA 0x46 to global, 94.25 km^-1
+  // (ISO, right turn): raw (94.25 + 8032) * 4 = 32505 = 0x7EF9 -> F9 7E; FD = intended to steer.
+  FrameDecoder decoder;
+  const auto gsc = decoder.decode(frameWith(0x0CADFF46, {0xF9, 0x7E, 0xFD, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF}));
+  ASSERT_TRUE(gsc.ok()) << gsc.detail;
+  EXPECT_EQ(gsc.frame->id.source, 0x46);
+  EXPECT_EQ(gsc.frame->id.destination, kGlobalAddress);
+  const auto& g = std::get<GuidanceSystemCommand>(gsc.frame->message);
+  EXPECT_DOUBLE_EQ(g.curvature, -0.09425);  // REP 103: right = negative
+  EXPECT_EQ(g.status, CurvatureCommandStatus::kIntendedToSteer);
+  // Machine Info, -47.75 km^-1 (ISO, left): raw (8032 - 47.75) * 4 = 31937 = 0x7CC1 -> C1 7C;
+  // byte 2 = 0x55 (every 2-bit field 01); byte 3 = 0xE0 (limit status 7 = n/a, reserved bits 0);
+  // byte 4 = 0x64 (exit code 36, remote engage switch 01).
+  const auto mi = decoder.decode(frameWith(0x0CACFF46, {0xC1, 0x7C, 0x55, 0xE0, 0x64, 0xFF, 0xFF, 0xFF}));
+  ASSERT_TRUE(mi.ok()) << mi.detail;
+  const auto& m = std::get<GuidanceMachineInfo>(mi.frame->message);
+  EXPECT_DOUBLE_EQ(m.estimated_curvature, 0.04775);
+  EXPECT_EQ(m.mechanical_system_lockout, BitState::kOn);
+  EXPECT_EQ(m.steering_readiness, BitState::kOn);
+  EXPECT_EQ(m.steering_input_position, BitState::kOn);
+  EXPECT_EQ(m.request_reset_command_status, BitState::kOn);
+  EXPECT_EQ(m.limit_status, GuidanceLimitStatus::kNotAvailable);
+  EXPECT_EQ(m.exit_reason_code, 36);
+  EXPECT_EQ(m.remote_engage_switch, BitState::kOn);
+  // Its encoder test: machine info from SA 0x44 to global is id 0x0CACFF44 (priority 3).
+  EXPECT_EQ(encodeFrame(GuidanceMachineInfo{}, {0x44, kGlobalAddress, {}}).can_id, 0x0CACFF44u | CAN_EFF_FLAG);
+}

@@ -93,6 +93,13 @@ void EcuStub::step(double dt) {
   }
 }
 
+std::string EcuStub::holdReason() const {
+  if (lost_) return "commands lost";
+  if (functions_.brake == BitState::kOn) return "brake on";
+  if (functions_.engine_stop == BitState::kOn) return "engine stopped";
+  return "";
+}
+
 void EcuStub::send(const IsoMessage& message) {
   // Machine Info (PDU1) goes to the navigator; the PDU2 messages are broadcasts.
   const std::uint8_t destination = isPdu1(pgnOf(message)) ? options_.navigator_address : kGlobalAddress;

@@ -68,6 +68,8 @@ TEST_F(EcuStubTest, HoldsTheTractorUntilCommandsArrive) {
   EXPECT_TRUE(ecu_->holding());
   EXPECT_TRUE(plant_->emergencyStopped());
   EXPECT_DOUBLE_EQ(plant_->speed(), 0.0);
+  EXPECT_EQ(ecu_->holdReason(), "commands lost");
+  EXPECT_LT(ecu_->lastValidCommandTime(), 0.0);
 }
 
 TEST_F(EcuStubTest, AppliesValidCommandsToThePlant) {
@@ -80,6 +82,8 @@ TEST_F(EcuStubTest, AppliesValidCommandsToThePlant) {
   EXPECT_NEAR(plant_->speed(), 1.0, 0.01);
   EXPECT_GT(plant_->pose().y, 0.0);  // + curvature = left turn (REP 103)
   EXPECT_EQ(ecu_->counters().totalRejected(), 0u);
+  EXPECT_EQ(ecu_->holdReason(), "");
+  EXPECT_NEAR(ecu_->lastValidCommandTime(), 7.9, 1e-6);  // commands every 0.1 s, the last at 7.9 s
 }
 
 TEST_F(EcuStubTest, StopsWhenCommandsAreLost) {
@@ -162,6 +166,7 @@ TEST_F(EcuStubTest, BrakeAndFunctionCommands) {
   drive(0.1, 0.0, 1.0);
   EXPECT_TRUE(ecu_->holding());
   EXPECT_FALSE(ecu_->commandsLost());
+  EXPECT_EQ(ecu_->holdReason(), "brake on");
   EXPECT_TRUE(plant_->emergencyStopped());
   EXPECT_EQ(ecu_->functions().pto, BitState::kOn);
   ASSERT_TRUE(ecu_->functions().hitch_position_percent.has_value());

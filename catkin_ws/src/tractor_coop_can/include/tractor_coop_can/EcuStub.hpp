@@ -2,6 +2,7 @@
 
 #include <linux/can.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -52,6 +53,10 @@ class EcuStub {
   bool commandsLost() const { return lost_; }
   /// True while the ECU holds the tractor (commands lost, brake on, engine stopped).
   bool holding() const { return holding_; }
+  /// Why the ECU holds: "commands lost", "brake on", "engine stopped" ("" while driving).
+  std::string holdReason() const;
+  /// Plant time of the newest valid navigator command, s; < 0 before the first.
+  double lastValidCommandTime() const { return std::max(last_guidance_, last_speed_); }
   const DecodeCounters& counters() const { return decoder_.counters(); }
   const TractorFunctions& functions() const { return functions_; }
   double curvatureCommand() const { return curvature_cmd_; }  ///< 1/m, REP 103, as applied

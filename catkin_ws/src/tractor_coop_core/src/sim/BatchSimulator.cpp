@@ -103,9 +103,12 @@ struct SimTractor {
     TractorObservation o;
     o.pose = estimate;
     o.speed = plant.speed();
-    o.turn_state = follower.turnState();
+    // The vehicle view (where the tractor is, dead_time behind the commands): the cooperation
+    // must not release RT2 because RT1's navigator has switched to T_F 4 while the tractor
+    // itself is still reversing (docs/simulator.md).
+    o.turn_state = follower.vehicleTurnState();
     o.route_done = follower.done();
-    const PassRef& p = passes[std::min(follower.segmentIndex(), passes.size() - 1)];
+    const PassRef& p = passes[std::min(follower.vehicleSegmentIndex(), passes.size() - 1)];
     o.pass_index = p.ordinal;
     o.pass_start = p.start;
     o.pass_end = p.end;

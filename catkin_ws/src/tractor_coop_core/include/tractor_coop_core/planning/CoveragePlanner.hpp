@@ -15,8 +15,8 @@ namespace tractor_coop {
 /// Planner settings, read from the `planner` config map. Speeds stay in km/h as configured so a
 /// plan written back to YAML reproduces them exactly.
 struct PlanOptions {
-  enum class Order { Adjacent, Skip };
-  enum class TurnChoice { Auto, UTurn9, Forward };
+  enum class Order { Adjacent, Skip };  ///< adjacentOrder or skipOrder(n, skip)
+  enum class TurnChoice { Auto, UTurn9, Forward };  ///< Auto: autoTurnType per turn
   Order order = Order::Adjacent;
   int skip = 1;                        ///< passes skipped per turn for Order::Skip (k of skip-k)
   TurnChoice turn_type = TurnChoice::Auto;  ///< Auto: Forward where |w| >= 2r, else UTurn9
@@ -38,12 +38,14 @@ struct PlanOptions {
 
   /// InvalidInput naming "planner.<key>" for a bad value.
   void validate() const;
+  /// The turn geometry and speed these options describe.
   TurnOptions turnOptions() const;
   double workSpeed() const { return work_speed_kmh / 3.6; }  ///< m/s
   double turnSpeed() const { return turn_speed_kmh / 3.6; }  ///< m/s
 
   /// Reads the `planner` map (every key optional, unknown keys rejected) and validates it.
   static PlanOptions fromYaml(const YamlReader& planner);
+  /// The `planner` map fromYaml reads (every key written).
   YAML::Node toYaml() const;
 };
 
@@ -74,6 +76,7 @@ struct Plan {
   double required_headland_depth = 0.0;  ///< max over the turns, m
   double side_overshoot = 0.0;           ///< max over the turns, m
 
+  /// The route of "rt1" or "rt2"; InvalidInput when the plan has none.
   const TractorRoute& route(const std::string& tractor_id) const;
 };
 

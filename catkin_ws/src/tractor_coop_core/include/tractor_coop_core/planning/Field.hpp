@@ -31,7 +31,7 @@ struct Swath {
   int index = 0;
   Eigen::Vector2d start = Eigen::Vector2d::Zero();
   Eigen::Vector2d end = Eigen::Vector2d::Zero();
-  double length() const { return (end - start).norm(); }
+  double length() const { return (end - start).norm(); }  ///< worked length, m
 };
 
 /// A field: convex boundary, headlands at both row ends and the swaths between them. Built and
@@ -48,9 +48,11 @@ class Field {
   /// The paper's style of field: `swaths` rows of `row_length`, headlands at both ends.
   static Field rectangle(double row_length, int swaths, double swath_width, double headland_depth);
 
+  /// The definition the field was built from (row_direction 0 for rectangles).
   const FieldSpec& spec() const { return spec_; }
   /// Boundary vertices in the map frame, counter-clockwise.
   const std::vector<Eigen::Vector2d>& boundary() const { return boundary_; }
+  /// Worked swaths, index 0 on the low-y (right-hand) side.
   const std::vector<Swath>& swaths() const { return swaths_; }
   /// Unit vector along the rows (swath start -> end).
   Eigen::Vector2d rowAxis() const;

@@ -9,7 +9,7 @@ struct NarrowJump {
   int position = 0;  ///< index in the order of the pass the jump leaves (jump position -> position + 1)
   int from = 0;      ///< 0-based pass left
   int to = 0;        ///< 0-based pass entered
-  int width() const { return to > from ? to - from : from - to; }
+  int width() const { return to > from ? to - from : from - to; }  ///< passes between the two, >= 1
 };
 
 /// The sequence in which passes are worked. Passes are 0-based and counted from the low-y side;

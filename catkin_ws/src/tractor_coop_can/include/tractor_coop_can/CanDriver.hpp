@@ -27,6 +27,8 @@ const char* driverStateName(DriverState state);
 /// A CAN interface seen by the application, after ros_canopen's socketcan_interface: the bridge
 /// and node code take a CanDriver, so tests and simulation pass a loopback bus instead of
 /// hardware. Classic CAN frames (struct can_frame, CAN_EFF_FLAG for 29-bit ids).
+/// Threads: one thread may send while another receives (e.g. a FrameListener); open, setFilters
+/// and shutdown must not run concurrently with send or receive.
 class CanDriver {
  public:
   virtual ~CanDriver() = default;

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <set>
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -60,7 +61,7 @@ class LoopbackCanDriver : public CanDriver {
   std::string own_path_;
   std::set<std::string> congested_;  ///< members whose queue was full at the last send
   int fd_ = -1;
-  DriverState state_ = DriverState::kClosed;
+  std::atomic<DriverState> state_{DriverState::kClosed};  // read from any thread
   std::vector<can_filter> filters_;
   std::uint64_t dropped_ = 0;
   std::uint64_t malformed_ = 0;

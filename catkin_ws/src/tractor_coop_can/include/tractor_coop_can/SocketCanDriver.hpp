@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -32,7 +33,7 @@ class SocketCanDriver : public CanDriver {
   void applyFilters();
   std::string interface_;
   int fd_ = -1;
-  DriverState state_ = DriverState::kClosed;
+  std::atomic<DriverState> state_{DriverState::kClosed};  // read from any thread
   std::vector<can_filter> filters_;
 };
 

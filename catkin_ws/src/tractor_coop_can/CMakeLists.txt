@@ -44,7 +44,12 @@ target_link_libraries(ecu_stub ${PROJECT_NAME} ${catkin_LIBRARIES})
 add_dependencies(ecu_stub ${catkin_EXPORTED_TARGETS})
 target_compile_options(ecu_stub PRIVATE -Wall -Wextra -Werror)
 
-install(TARGETS ecu_stub RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# candump / cansend for the loopback bus.
+add_executable(loopback_can tools/loopback_can.cpp)
+target_link_libraries(loopback_can ${PROJECT_NAME})
+target_compile_options(loopback_can PRIVATE -Wall -Wextra -Werror)
+
+install(TARGETS ecu_stub loopback_can RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS ${PROJECT_NAME}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
@@ -55,6 +60,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(can_test ${CAN_TESTS})
   target_link_libraries(can_test ${PROJECT_NAME} gtest_main)
   target_compile_options(can_test PRIVATE -Wall -Wextra -Werror)
+  target_compile_definitions(can_test PRIVATE LOOPBACK_CAN_TOOL="$<TARGET_FILE:loopback_can>")
+  add_dependencies(can_test loopback_can)
 
   # The ecu_stub node against a navigator stand-in on a loopback bus.
   find_package(rostest REQUIRED)

@@ -1,5 +1,5 @@
 // The loopback_can tool: `dump` prints candump -l lines of a loopback bus, `send` injects frames.
-// The test waits for dump's "# listening" line (data, not a sleep) before sending.
+// The test waits for dump's "# listening" line (stderr, merged here; data, not a sleep) before sending.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -18,7 +18,7 @@ TEST(LoopbackCanTool, DumpPrintsWhatSendInjects) {
   ASSERT_NE(::mkdtemp(tmpl), nullptr);
   const std::string dir = tmpl;
   const std::string tool = LOOPBACK_CAN_TOOL;
-  std::FILE* dump = ::popen((tool + " dump rt1_can -n 3 -d " + dir).c_str(), "r");
+  std::FILE* dump = ::popen((tool + " dump rt1_can -n 3 -d " + dir + " 2>&1").c_str(), "r");
   ASSERT_NE(dump, nullptr);
   char line[256];
   ASSERT_NE(std::fgets(line, sizeof(line), dump), nullptr);

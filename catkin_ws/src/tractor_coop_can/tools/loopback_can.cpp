@@ -2,7 +2,8 @@
 // interface, so can-utils cannot reach it).
 //   loopback_can dump <bus> [-n COUNT] [-d DIRECTORY]   candump -l lines on stdout (COUNT frames, or forever)
 //   loopback_can send <bus> <frame>... [-d DIRECTORY]   frames as cansend writes them: 0CADF080#807DFD...
-// `dump` prints "# listening on <bus>" (flushed) once it has joined, so a script can wait for it.
+// `dump` prints "# listening on <bus>" on stderr once it has joined, so a script can wait for it;
+// stdout stays a clean candump log (log2long, canplayer).
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -69,8 +70,7 @@ int main(int argc, char** argv) {
     LoopbackCanDriver driver(bus, options);
     driver.open();
     const std::string name = candumpName(bus);
-    std::printf("# listening on %s\n", bus.c_str());
-    std::fflush(stdout);
+    std::fprintf(stderr, "# listening on %s\n", bus.c_str());
     can_frame f{};
     for (long n = 0; count < 0 || n < count;) {
       if (!driver.receive(f, std::chrono::milliseconds(1000))) continue;

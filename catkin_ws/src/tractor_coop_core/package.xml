@@ -11,6 +11,7 @@
   <depend>fcl</depend>
   <depend>ompl</depend>
   <depend>yaml-cpp</depend>
+  <build_depend>libcairo2-dev</build_depend>
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>
 </package>

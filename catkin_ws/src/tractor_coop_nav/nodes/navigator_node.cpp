@@ -1,6 +1,6 @@
 // navigator: follows this tractor's route of the job through the CAN link to its ECU.
 // Parameters are read and validated into options before the bus is opened or anything is sent.
-#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
@@ -78,9 +78,9 @@ int main(int argc, char** argv) {
     tf2_ros::TransformBroadcaster tf;
     tractor_coop_ros::SimAcknowledger ack(nh, o.control_period);
 
-    ros::Subscriber pose_sub = nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
-        "gnss/pose", 10, [&](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) {
-          navigator.onPose({m->pose.pose.position.x, m->pose.pose.position.y, tractor_coop_ros::yawOf(m->pose.pose.orientation)},
+    ros::Subscriber pose_sub = nh.subscribe<geometry_msgs::PoseStamped>(
+        "gnss/pose", 10, [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
+          navigator.onPose({m->pose.position.x, m->pose.position.y, tractor_coop_ros::yawOf(m->pose.orientation)},
                            m->header.stamp.toSec());
         });
     ros::Subscriber coop_sub = nh.subscribe<tractor_coop_msgs::CoopCommand>(

@@ -90,13 +90,17 @@ std::vector<double> YamlReader::getDoubles(const std::string& key) const {
   YAML::Node n = required(key);
   if (!n.IsSequence()) failInput(name(key), "<not a list>", "must be a list of numbers");
   std::vector<double> out;
-  for (std::size_t i = 0; i < n.size(); ++i) {
+  out.reserve(n.size());
+  // Iterate: yaml-cpp's operator[](index) on a sequence is linear, so indexing is quadratic.
+  std::size_t i = 0;
+  for (const auto& item_node : n) {
     const std::string item = name(key) + "[" + std::to_string(i) + "]";
     try {
-      out.push_back(requireFinite(item, n[i].as<double>()));
+      out.push_back(requireFinite(item, item_node.as<double>()));
     } catch (const YAML::Exception&) {
-      failInput(item, n[i].IsScalar() ? n[i].Scalar() : "<not a scalar>", "must be a number");
+      failInput(item, item_node.IsScalar() ? item_node.Scalar() : "<not a scalar>", "must be a number");
     }
+    ++i;
   }
   return out;
 }

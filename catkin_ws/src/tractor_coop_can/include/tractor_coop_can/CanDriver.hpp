@@ -48,6 +48,7 @@ class CanDriver {
   /// Replaces the receive filter set (SocketCAN semantics, see passesFilters). Default: accept all.
   virtual void setFilters(const std::vector<can_filter>& filters) = 0;
 
+  /// Closed, open or error (see DriverState); safe to call from any thread.
   virtual DriverState state() const = 0;
 
   /// Closes the interface; idempotent.

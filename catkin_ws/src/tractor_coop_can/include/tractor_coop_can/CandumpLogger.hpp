@@ -41,7 +41,9 @@ class CandumpLogger {
   void log(const can_frame& frame, std::chrono::system_clock::time_point stamp);
   /// Appends one line stamped now (wall clock, as candump does).
   void log(const can_frame& frame) { log(frame, std::chrono::system_clock::now()); }
+  /// Pushes buffered lines to the file (so a reader sees them); CanDriverError on failure.
   void flush();
+  /// Lines appended since construction.
   std::size_t linesWritten() const { return lines_; }
 
  private:

@@ -50,6 +50,7 @@ class EcuStub {
   /// Called with every frame received or sent (e.g. a CandumpLogger).
   void setFrameTap(std::function<void(const can_frame&)> tap) { tap_ = std::move(tap); }
 
+  /// True while a guidance or speed command is missing or older than command_timeout.
   bool commandsLost() const { return lost_; }
   /// True while the ECU holds the tractor (commands lost, brake on, engine stopped).
   bool holding() const { return holding_; }
@@ -57,10 +58,13 @@ class EcuStub {
   std::string holdReason() const;
   /// Plant time of the newest valid navigator command, s; < 0 before the first.
   double lastValidCommandTime() const { return std::max(last_guidance_, last_speed_); }
+  /// Received frames: accepted and rejected by reason.
   const DecodeCounters& counters() const { return decoder_.counters(); }
+  /// Current state of the switched functions (PTO, hitch, ...), as last commanded.
   const TractorFunctions& functions() const { return functions_; }
   double curvatureCommand() const { return curvature_cmd_; }  ///< 1/m, REP 103, as applied
   double speedCommand() const { return speed_cmd_; }          ///< m/s, signed, as applied
+  /// Status cycles sent (each: Machine Info, Wheel-based Speed, function status).
   std::uint64_t statusCyclesSent() const { return status_cycles_; }
 
  private:

@@ -33,7 +33,9 @@ const char* rejectReasonName(RejectReason reason);
 struct DecodeCounters {
   std::uint64_t accepted = 0;
   std::array<std::uint64_t, kRejectReasonCount> rejected{};
+  /// Frames rejected for `r`.
   std::uint64_t count(RejectReason r) const { return rejected[static_cast<std::size_t>(r)]; }
+  /// Frames rejected for any reason.
   std::uint64_t totalRejected() const;
 };
 
@@ -70,8 +72,9 @@ class FrameDecoder {
   /// Decodes and counts; the caller applies result.frame only when ok().
   DecodeResult decode(const can_frame& frame);
 
+  /// Outcomes so far, for diagnostics.
   const DecodeCounters& counters() const { return counters_; }
-  const DecoderOptions& options() const { return options_; }
+  const DecoderOptions& options() const { return options_; }  ///< as constructed
 
  private:
   DecoderOptions options_;

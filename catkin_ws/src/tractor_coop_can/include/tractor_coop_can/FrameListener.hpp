@@ -27,7 +27,9 @@ class FrameListener {
   FrameListener(const FrameListener&) = delete;
   FrameListener& operator=(const FrameListener&) = delete;
 
+  /// Ends the thread and joins it; idempotent.
   void stop();
+  /// False once the thread has ended (stopped, or a driver error).
   bool running() const { return running_; }
 
  private:

@@ -17,8 +17,10 @@
   <depend>visualization_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
-  <depend>rviz</depend>
-  <depend>urdf</depend>
+  <build_depend>rviz</build_depend>
+  <exec_depend>rviz</exec_depend>
+  <build_depend>urdf</build_depend>
+  <exec_depend>urdf</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>

@@ -151,7 +151,16 @@ class Snapshotter : public QObject {
     manager_->load(config.mapGetChild("Visualization Manager"));
     manager_->startUpdate();
     fixed_frame_ = manager_->getFixedFrame().toStdString();
-    connect(manager_, &rviz::VisualizationManager::preUpdate, this, [this] { ++frames_; });
+    // The displays move their objects in this update, from the tf they have now: poses taken here are
+    // the ones the next rendered frame shows (software rendering can be slow, so "now" at capture
+    // time may be well ahead of the picture).
+    connect(manager_, &rviz::VisualizationManager::preUpdate, this, [this] {
+      ++frames_;
+      for (const auto& id : o_.tractors) {
+        if (tf_.canTransform(fixed_frame_, id + "/base_link", ros::Time(0))) scene_poses_[id] = poseOf(id);
+        if (states_.count(id)) scene_states_[id] = states_.at(id);
+      }
+    });
 
     markers_sub_ = nh_.subscribe<visualization_msgs::MarkerArray>(o_.markers_topic, 5, [this](const auto&) { ++markers_; });
     for (const auto& id : o_.tractors) {
@@ -240,8 +249,8 @@ class Snapshotter : public QObject {
        << ",\n  \"fixed_frame\": \"" << fixed_frame_ << "\",\n  \"view\": " << viewJson() << ",\n  \"tractors\": {";
     bool first = true;
     for (const auto& id : o_.tractors) {
-      const Pose p = poseOf(id);
-      const auto& s = states_.at(id);
+      const Pose p = scene_poses_.count(id) ? scene_poses_.at(id) : poseOf(id);
+      const auto& s = scene_states_.count(id) ? scene_states_.at(id) : states_.at(id);
       js << (first ? "" : ",") << "\n    \"" << id << "\": {\"x\": " << p.x << ", \"y\": " << p.y << ", \"yaw\": " << p.yaw
          << ", \"turn_state\": " << int(s.turn_state) << ", \"segment_index\": " << s.segment_index << "}";
       first = false;
@@ -292,7 +301,9 @@ class Snapshotter : public QObject {
 
   void finish(int code, const std::string& why) {
     if (!why.empty()) ROS_ERROR("coop_snapshot: %s", why.c_str());
-    ROS_INFO("coop_snapshot: %d snapshot(s) in %s", shots_, o_.out_dir.c_str());
+    const double wall = (ros::WallTime::now() - start_).toSec();
+    ROS_INFO("coop_snapshot: %d snapshot(s) in %s; %ld frames rendered in %.1f s wall (%.1f per s)", shots_,
+             o_.out_dir.c_str(), frames_, wall, frames_ / std::max(wall, 1e-3));
     poll_.stop();
     QApplication::exit(code);
   }
@@ -308,6 +319,8 @@ class Snapshotter : public QObject {
   ros::Subscriber markers_sub_;
   std::vector<ros::Subscriber> state_subs_;
   std::map<std::string, tractor_coop_msgs::TractorState> states_;
+  std::map<std::string, Pose> scene_poses_;  ///< as of the last display update
+  std::map<std::string, tractor_coop_msgs::TractorState> scene_states_;
   std::set<std::string> turns_seen_;
   std::deque<std::string> pending_;
   QTimer poll_;

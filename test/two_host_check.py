@@ -178,8 +178,7 @@ def check(a):
         # RT2's command for RT1 reaches RT1's navigator topic once the link is healthy.
         e = wait_for(lambda: ev1.last(lambda e: e["kind"] == "cmd" and not e["stop"]), 5.0, "RT1 released by RT2's command")
         assert abs(e["speed_setpoint"] - 0.75) < 1e-12, e
-        n1 = len([e for e in ev2.refresh() if e["kind"] == "peer_state"])
-        assert n1 > 5, n1
+        wait_for(lambda: len([e for e in ev2.refresh() if e["kind"] == "peer_state"]) > 10, 5.0, "10 RT1 states at RT2")
         d = wait_for(lambda: diag_of(ev1).get("rtt_samples", "0") != "0" and diag_of(ev1), 5.0, "RTT samples")
         figures["rtt_mean_ms_rt1"] = 1e3 * float(d["rtt_mean_s"])
         figures["rtt_max_ms_rt1"] = 1e3 * float(d["rtt_max_s"])

@@ -35,8 +35,10 @@ if ! rospack find tractor_coop_link > /dev/null 2>&1; then
 fi
 rospack find tractor_coop_link > /dev/null 2>&1 || junit_error "tractor_coop_link not found: build and source the workspace"
 [ "$(id -u)" -eq 0 ] || junit_error "needs root for ip netns"
-KEYGEN=$(catkin_find --first-only tractor_coop_link tractor_coop_keygen 2>/dev/null)
-[ -x "$KEYGEN" ] || junit_error "tractor_coop_keygen not built"
+bin() { catkin_find --first-only --libexec tractor_coop_link "$1" 2> /dev/null; }
+KEYGEN=$(bin tractor_coop_keygen); CLIENT=$(bin link_client); RELAY=$(bin link_relay)
+for b in "$KEYGEN" "$CLIENT" "$RELAY"; do [ -x "$b" ] || junit_error "link executables not built (keygen, link_client, link_relay)"; done
+$PY -c "import rospy, diagnostic_msgs.msg, tractor_coop_msgs.msg" 2> /dev/null || junit_error "python3 ROS modules missing (python3-diagnostic-msgs?)"
 
 TMP=$(mktemp -d /tmp/tcoop_two_host.XXXXXX)
 PIDS=()
@@ -101,8 +103,8 @@ done
 
 LINK=(_key_file:="$TMP/pair.key" _lcm_url:="$URL" _watchdog_timeout_s:=0.5 _resume_after_s:=1.0)
 inns $NS2 $IP2 "$TMP/lcm_logger_rt2.log" lcm-logger --lcm-url="$URL" -c 'TRACTOR_COOP/.*' -f "$TMP/link.lcmlog"
-inns $NS1 $IP1 "$TMP/link_client.log" rosrun tractor_coop_link link_client __ns:=/rt1 "${LINK[@]}"
-inns $NS2 $IP2 "$TMP/link_relay.log" rosrun tractor_coop_link link_relay __ns:=/rt2 "${LINK[@]}"
+inns $NS1 $IP1 "$TMP/link_client.log" "$CLIENT" __ns:=/rt1 "${LINK[@]}"
+inns $NS2 $IP2 "$TMP/link_relay.log" "$RELAY" __ns:=/rt2 "${LINK[@]}"
 LOGGER_PID=${PIDS[2]}
 inns $NS1 $IP1 "$TMP/agent_rt1.log" $PY "$HERE/two_host_check.py" agent rt1 "$TMP/events_rt1.jsonl"
 inns $NS2 $IP2 "$TMP/agent_rt2.log" $PY "$HERE/two_host_check.py" agent rt2 "$TMP/events_rt2.jsonl"

@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
 
     ros::Subscriber state_sub = nh.subscribe<tractor_coop_msgs::TractorState>(
         "state", 10, [&](const tractor_coop_msgs::TractorState::ConstPtr& m) {
-          endpoint.link().sendState(tractor_coop_link_ros::toLcm(*m, endpoint.stopRequired()));
+          endpoint.sendState(tractor_coop_link_ros::toLcm(*m, endpoint.stopRequired()));
         });
     // Keeps the stop in force while held (a navigator that starts late still gets it).
     ros::WallTimer hold_timer = nh.createWallTimer(ros::WallDuration(hold_period), [&](const ros::WallTimerEvent&) {

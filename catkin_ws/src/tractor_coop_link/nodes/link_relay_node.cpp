@@ -44,12 +44,12 @@ int main(int argc, char** argv) {
     });
     ros::Subscriber command_sub = nh.subscribe<tractor_coop_msgs::CoopCommand>(
         peer + "/coop/command", 10, [&](const tractor_coop_msgs::CoopCommand::ConstPtr& m) {
-          endpoint.link().sendCommand(
+          endpoint.sendCommand(
               tractor_coop_link_ros::toLcm(tractor_coop_link_ros::fromMessage(*m), static_cast<std::int64_t>(m->header.stamp.toNSec())));
         });
     ros::Subscriber state_sub = nh.subscribe<tractor_coop_msgs::TractorState>(
         "state", 10, [&](const tractor_coop_msgs::TractorState::ConstPtr& m) {
-          endpoint.link().sendState(tractor_coop_link_ros::toLcm(*m, endpoint.stopRequired()));
+          endpoint.sendState(tractor_coop_link_ros::toLcm(*m, endpoint.stopRequired()));
         });
     ros::WallTimer hold_timer = nh.createWallTimer(ros::WallDuration(hold_period), [&](const ros::WallTimerEvent&) {
       if (link_stop) commandOwn(true);

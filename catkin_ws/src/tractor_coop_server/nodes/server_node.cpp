@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
         std::lock_guard<std::mutex> lock(mutex);
         c = server.cycle(now.toSec(), !endpoint.stopRequired());
       }
-      endpoint.link().sendCommand(tractor_coop_link_ros::toLcm(c.rt1, static_cast<std::int64_t>(now.toNSec())));
+      endpoint.sendCommand(tractor_coop_link_ros::toLcm(c.rt1, static_cast<std::int64_t>(now.toNSec())));
       rt1_cmd_pub.publish(tractor_coop_link_ros::toMessage(c.rt1, "rt1", now));
       rt2_cmd_pub.publish(tractor_coop_link_ros::toMessage(c.rt2, "rt2", now));
 

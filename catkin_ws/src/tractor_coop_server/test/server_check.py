@@ -37,6 +37,11 @@ class Latest:
             return self.msg
 
 
+def binary(pkg, name):
+    """Path of a package's executable (Debian has no rosrun)."""
+    return subprocess.check_output(["catkin_find", "--first-only", "--libexec", pkg, name]).decode().strip()
+
+
 def wait_for(pred, timeout, what):
     """Polls pred() every 10 ms until it holds; returns the time it took."""
     t0 = time.monotonic()
@@ -55,7 +60,7 @@ class ServerTest(unittest.TestCase):
         rospy.init_node("server_check")
         cls.tmp = tempfile.mkdtemp(prefix="tcoop_server_")
         cls.key = os.path.join(cls.tmp, "pair.key")
-        subprocess.check_call(["rosrun", "tractor_coop_link", "tractor_coop_keygen", cls.key])
+        subprocess.check_call([binary("tractor_coop_link", "tractor_coop_keygen"), cls.key])
         assert (os.stat(cls.key).st_mode & 0o777) == 0o600
         url = rospy.get_param("~lcm_url")
         common = ["_key_file:=" + cls.key, "_lcm_url:=" + url, "_watchdog_timeout_s:=%.2f" % WATCHDOG_S,
@@ -63,10 +68,10 @@ class ServerTest(unittest.TestCase):
         cls.procs = {}
         # state_timeout longer than the watchdog, so a silent link is caught by the watchdog.
         cls.procs["server"] = subprocess.Popen(
-            ["rosrun", "tractor_coop_server", "tractor_coop_server", "__name:=server", "_scenario_file:=" + SCENARIO,
+            [binary("tractor_coop_server", "tractor_coop_server"), "__name:=server", "_scenario_file:=" + SCENARIO,
              "_state_timeout:=2.0"] + common)
         cls.procs["client"] = subprocess.Popen(
-            ["rosrun", "tractor_coop_link", "link_client", "__name:=link_client", "__ns:=/fake_rt1"] + common)
+            [binary("tractor_coop_link", "link_client"), "__name:=link_client", "__ns:=/fake_rt1"] + common)
         cls.rt2_cmd = Latest("/rt2/coop/command", CoopCommand)
         cls.rt1_cmd = Latest("/fake_rt1/coop/command", CoopCommand)   # what RT1's navigator would get
         cls.rt1_seen = Latest("/rt1/state", TractorState)            # RT1's state as the server got it

@@ -70,12 +70,38 @@ void LinkEndpoint::stop() {
   if (thread_.joinable()) thread_.join();
 }
 
+bool LinkEndpoint::sendState(const tractor_coop_lcm::tractor_state_t& state) {
+  try {
+    link_->sendState(state);
+    return true;
+  } catch (const std::exception& e) {
+    ++send_failures_;
+    ROS_WARN_STREAM_THROTTLE(1.0, "link: state not sent: " << e.what());
+    return false;
+  }
+}
+
+bool LinkEndpoint::sendCommand(const tractor_coop_lcm::coop_command_t& command) {
+  try {
+    link_->sendCommand(command);
+    return true;
+  } catch (const std::exception& e) {
+    ++send_failures_;
+    ROS_WARN_STREAM_THROTTLE(1.0, "link: command not sent: " << e.what());
+    return false;
+  }
+}
+
 void LinkEndpoint::publishDiagnostics() {
   std::lock_guard<std::mutex> lock(diag_mutex_);
   diagnostic_msgs::DiagnosticArray a;
   a.header.stamp = ros::Time::now();
   const tractor_coop::LinkStats s = link_->stats();
   a.status.push_back(toDiagnostic(s, ros::this_node::getName() + ": link " + s.self_id + " -> " + s.peer_id));
+  diagnostic_msgs::KeyValue kv;
+  kv.key = "send_failures";
+  kv.value = std::to_string(send_failures_.load());
+  a.status.back().values.push_back(kv);
   diag_pub_.publish(a);
 }
 
@@ -86,7 +112,15 @@ void LinkEndpoint::run() {
     try {
       link_->poll(options_.poll_timeout);
     } catch (const std::exception& e) {
-      ROS_ERROR_STREAM_THROTTLE(1.0, "link: poll failed: " << e.what());
+      // A failed heartbeat send throws out of SecureLink::tick() before its watchdog update; the
+      // heartbeat is already rescheduled, so a second tick() runs the watchdog without sending.
+      ++send_failures_;
+      ROS_WARN_STREAM_THROTTLE(1.0, "link: heartbeat not sent: " << e.what());
+      try {
+        link_->tick();
+      } catch (const std::exception& e2) {
+        ROS_ERROR_STREAM_THROTTLE(1.0, "link: watchdog tick failed: " << e2.what());
+      }
     }
     const tractor_coop::LinkState now = link_->linkState();
     if (first || now != last) {

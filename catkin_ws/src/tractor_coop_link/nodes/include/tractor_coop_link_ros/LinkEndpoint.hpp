@@ -56,6 +56,14 @@ class LinkEndpoint {
   /// Stops and joins the link thread (also done by the destructor).
   void stop();
 
+  /// Send through the link; a transport failure (e.g. the network is unreachable while the radio
+  /// interface is down) is logged (throttled) and counted, never thrown: the watchdog handles the
+  /// outage. Returns false if the packet was not sent.
+  bool sendState(const tractor_coop_lcm::tractor_state_t& state);
+  bool sendCommand(const tractor_coop_lcm::coop_command_t& command);
+  /// Packets (any kind, heartbeats included) the transport failed to send.
+  std::uint64_t sendFailures() const { return send_failures_.load(); }
+
   tractor_coop::SecureLink& link() { return *link_; }
   bool stopRequired() const { return link_->stopRequired(); }
   const LinkEndpointOptions& options() const { return options_; }
@@ -77,6 +85,7 @@ class LinkEndpoint {
   std::function<void()> on_poll_;
   std::thread thread_;
   std::atomic<bool> running_{false};
+  std::atomic<std::uint64_t> send_failures_{0};
   std::mutex diag_mutex_;
 };
 

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Checking side of two_host_test.sh.
 
 `agent rt1|rt2 FILE`: a rospy node inside one tractor's namespace (its own roscore). It plays that

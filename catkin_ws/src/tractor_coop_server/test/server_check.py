@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """rostest of the cooperation server (see server.test). Polls with timeouts; nothing sleeps to synchronise."""
 import math
 import os

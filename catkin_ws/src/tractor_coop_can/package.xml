@@ -10,6 +10,7 @@
   <depend>tractor_coop_core</depend>
   <depend>roscpp</depend>
   <depend>geometry_msgs</depend>
+  <depend>tractor_coop_msgs</depend>
   <depend>tractor_coop_ros</depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>

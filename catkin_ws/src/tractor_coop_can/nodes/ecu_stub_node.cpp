@@ -3,6 +3,7 @@
 // Parameters and topics: docs/can.md.
 #include <geometry_msgs/PoseStamped.h>
 #include <ros/ros.h>
+#include <tractor_coop_msgs/EcuStatus.h>
 
 #include <memory>
 
@@ -96,6 +97,7 @@ class EcuStubNode {
     }
     gnss_pub_ = nh.advertise<geometry_msgs::PoseStamped>("gnss/pose", 10);
     truth_pub_ = nh.advertise<geometry_msgs::PoseStamped>("ground_truth/pose", 10);
+    status_pub_ = nh.advertise<tractor_coop_msgs::EcuStatus>("ecu/status", 10);
     timer_ = nh.createTimer(ros::Duration(o.cycle_period), &EcuStubNode::cycle, this);
     ROS_INFO("ecu_stub: %s bus '%s', ECU 0x%02X, navigator 0x%02X, command timeout %.3f s", o.driver.c_str(),
              o.bus.c_str(), o.ecu.ecu_address, o.ecu.navigator_address, o.ecu.command_timeout);
@@ -114,6 +116,10 @@ class EcuStubNode {
     if (ecu_->commandsLost() && !was_lost_ && had_commands_) ROS_WARN("ecu_stub: navigator commands lost: stopping");
     had_commands_ = had_commands_ || !ecu_->commandsLost();
     was_lost_ = ecu_->commandsLost();
+    if (ecu_->statusCyclesSent() != status_cycles_) {
+      status_cycles_ = ecu_->statusCyclesSent();
+      publishStatus(event.current_expected);
+    }
     if (plant_.time() >= next_gnss_) {
       publish(gnss_pub_, sensor_.measure(plant_.pose()).pose, event.current_expected);
       publish(truth_pub_, plant_.pose(), event.current_expected);
@@ -121,6 +127,26 @@ class EcuStubNode {
     }
     if (logger_) logger_->flush();
     ack_.done(event.current_expected);
+  }
+
+  // The ECU's view of its command link, once per CAN status cycle. Plant time maps to ROS time
+  // through the current cycle (the plant advances by exactly the elapsed ROS time).
+  void publishStatus(const ros::Time& now) {
+    tractor_coop_msgs::EcuStatus msg;
+    msg.header.stamp = now;
+    msg.commands_lost = ecu_->commandsLost();
+    msg.holding = ecu_->holding();
+    msg.reason = ecu_->holdReason();
+    const double last = ecu_->lastValidCommandTime();
+    if (last >= 0.0) {
+      const double age = plant_.time() - last;
+      msg.last_valid_command = now.toSec() > age ? now - ros::Duration(age) : ros::Time(0, 1);
+    }
+    msg.speed = plant_.speed();
+    const auto& c = ecu_->counters();
+    msg.frames_received = c.accepted + c.totalRejected();
+    msg.frames_rejected = c.totalRejected();
+    status_pub_.publish(msg);
   }
 
   void publish(ros::Publisher& pub, const tractor_coop::Pose2& pose, const ros::Time& stamp) {
@@ -138,11 +164,12 @@ class EcuStubNode {
   std::unique_ptr<can::EcuStub> ecu_;
   std::unique_ptr<can::CandumpLogger> logger_;
   tractor_coop_ros::SimAcknowledger ack_;
-  ros::Publisher gnss_pub_, truth_pub_;
+  ros::Publisher gnss_pub_, truth_pub_, status_pub_;
   ros::Timer timer_;
   ros::Time last_;
   double next_gnss_ = 0.0;
   std::uint64_t rejected_ = 0;
+  std::uint64_t status_cycles_ = 0;
   bool was_lost_ = true;
   bool had_commands_ = false;
 };

@@ -3,6 +3,7 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <tractor_coop_msgs/EcuStatus.h>
 
 #include <functional>
 
@@ -22,6 +23,7 @@ struct Navigator {
   int truth_count = 0, gnss_count = 0;
   std::optional<WheelBasedSpeedDistance> wheel;
   std::optional<GuidanceMachineInfo> info;
+  std::optional<tractor_coop_msgs::EcuStatus> status;
   double curvature = 0.0, speed = 0.0;
   bool commanding = false;
 
@@ -72,8 +74,13 @@ TEST(EcuStubNode, DrivesFromCanCommandsAndStopsWhenTheyStop) {
     nav.gnss = *m;
     ++nav.gnss_count;
   });
+  auto status_sub = nh.subscribe<tractor_coop_msgs::EcuStatus>("ecu/status", 10, [&](const auto& m) { nav.status = *m; });
   // The node reports over CAN and publishes poses even before any command.
-  ASSERT_TRUE(nav.runUntil([&] { return nav.truth_count > 0 && nav.gnss_count > 0 && nav.wheel; }, 30.0));
+  ASSERT_TRUE(nav.runUntil([&] { return nav.truth_count > 0 && nav.gnss_count > 0 && nav.wheel && nav.status; }, 30.0));
+  EXPECT_TRUE(nav.status->commands_lost);
+  EXPECT_TRUE(nav.status->holding);
+  EXPECT_EQ(nav.status->reason, "commands lost");
+  EXPECT_TRUE(nav.status->last_valid_command.isZero());
   EXPECT_NEAR(nav.truth.pose.position.x, 10.0, 1e-9);
   EXPECT_NEAR(nav.truth.pose.position.y, 5.0, 1e-9);
   EXPECT_EQ(nav.truth.header.frame_id, "map");
@@ -90,11 +97,19 @@ TEST(EcuStubNode, DrivesFromCanCommandsAndStopsWhenTheyStop) {
   ASSERT_TRUE(nav.wheel.has_value());
   EXPECT_GT(nav.wheel->speed, 0.1);
   EXPECT_EQ(nav.info->steering_readiness, BitState::kOn);
+  ASSERT_TRUE(nav.runUntil([&] { return !nav.status->holding; }, 10.0));
+  EXPECT_FALSE(nav.status->commands_lost);
+  EXPECT_EQ(nav.status->reason, "");
+  EXPECT_FALSE(nav.status->last_valid_command.isZero());
+  EXPECT_GT(nav.status->frames_received, 0u);
+  EXPECT_EQ(nav.status->frames_rejected, 0u);
 
   // Commands stop: after 300 ms the ECU stops the tractor, reported over CAN as speed 0.
   nav.commanding = false;
   ASSERT_TRUE(nav.runUntil([&] { return nav.wheel && nav.wheel->speed == 0.0; }, 30.0));
   EXPECT_EQ(nav.info->steering_readiness, BitState::kOff);
+  ASSERT_TRUE(nav.runUntil([&] { return nav.status->commands_lost; }, 10.0));
+  EXPECT_EQ(nav.status->reason, "commands lost");
 }
 
 int main(int argc, char** argv) {

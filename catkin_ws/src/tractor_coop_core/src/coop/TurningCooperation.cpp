@@ -17,10 +17,12 @@ void addReason(std::string& reasons, const std::string& reason) {
   reasons += reasons.empty() ? reason : "; " + reason;
 }
 
-// Straight-line extrapolation at a signed speed (negative: reversing), heading kept.
-Pose2 extrapolate(const Pose2& pose, double speed, double t) {
-  const Eigen::Vector2d p = pose.position() + speed * t * pose.heading();
-  return {p.x(), p.y(), pose.yaw};
+// Straight-line extrapolation at a signed speed (negative: reversing), heading kept, for at most
+// the distance the tractor drives before its plan stops it.
+Pose2 extrapolate(const TractorObservation& o, double speed, double t) {
+  const double travel = std::clamp(speed * t, -o.stop_distance, o.stop_distance);
+  const Eigen::Vector2d p = o.pose.position() + travel * o.pose.heading();
+  return {p.x(), p.y(), o.pose.yaw};
 }
 
 std::string fmt(double v) {
@@ -116,8 +118,8 @@ CooperationOutput TurningCooperation::step(double dt, const TractorObservation& 
       for (double a : v1) {
         for (double b : v2) {
           st.predicted_zone_distance =
-              std::min(st.predicted_zone_distance, zoneDistance(options_.model, extrapolate(rt1.pose, a, t), fp1_,
-                                                                extrapolate(rt2.pose, b, t), fp2_));
+              std::min(st.predicted_zone_distance, zoneDistance(options_.model, extrapolate(rt1, a, t), fp1_,
+                                                                extrapolate(rt2, b, t), fp2_));
         }
       }
     }
@@ -203,7 +205,7 @@ CooperationOutput TurningCooperation::step(double dt, const TractorObservation& 
       const double d2 = signedDistanceToPassEnd(rt2.pass_start, rt2.pass_end, rt2.pose.position());
       double d2_predicted = d2;
       for (double v : v2) {
-        const Pose2 ahead = extrapolate(rt2.pose, v, options_.prediction_horizon);
+        const Pose2 ahead = extrapolate(rt2, v, options_.prediction_horizon);
         d2_predicted = std::min(d2_predicted, signedDistanceToPassEnd(rt2.pass_start, rt2.pass_end, ahead.position()));
       }
       if (d2_predicted < options_.rt2_d2_limit) {

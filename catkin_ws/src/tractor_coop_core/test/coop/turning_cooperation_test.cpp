@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 
 #include "tractor_coop_core/common/Validate.hpp"
 #include "tractor_coop_core/common/YamlRead.hpp"
@@ -239,6 +240,30 @@ TEST_P(ByModel, PredictionStopsRT2BeforeTheGapCloses) {
   rt2.speed = -0.5;
   TurningCooperation away(coopOptions(model), pOnly(), kRT1, kRT2);
   EXPECT_FALSE(away.step(0.1, rt1, rt2).rt2.stop);
+}
+
+TEST_P(ByModel, PredictionStopsAtTheTractorsOwnStoppingPoint) {
+  const SafetyModel model = GetParam();
+  CooperationOptions o = coopOptions(model);
+  o.prediction_horizon = 2.5;
+  const double limit = o.zoneLimit();
+  // RT1 parked (route done); RT2 1.0 m of clearance away, intending 0.5 m/s, but its own route ends
+  // 0.3 m further on: predicted clearance 0.7 m, so it may drive there.
+  TractorObservation rt1 = obs({150, 20, 0}, 3, 0, rt1Pass(0));
+  rt1.speed = 0.0;
+  rt1.route_done = true;
+  TractorObservation rt2 = obs({150.0 - centreGapFor(model, limit + 1.0), 20, 0}, 3, 0, rt2Pass(0));
+  rt2.speed = 0.5;
+  rt2.intended_speed = 0.5;
+  rt2.stop_distance = 0.3;
+  TurningCooperation coop(o, pOnly(), kRT1, kRT2);
+  CooperationOutput out = coop.step(0.1, rt1, rt2);
+  EXPECT_NEAR(out.status.predicted_zone_distance, limit + 0.7, 1e-9);
+  EXPECT_FALSE(out.rt2.stop) << out.rt2.wait_reason;
+  rt2.stop_distance = std::numeric_limits<double>::infinity();  // unknown: 1.25 m ahead, too close
+  EXPECT_TRUE(coop.step(0.1, rt1, rt2).rt2.stop);
+  rt2.stop_distance = -1.0;
+  EXPECT_THROW(coop.step(0.1, rt1, rt2), InvalidInput);
 }
 
 TEST_P(ByModel, PredictionLetsRT1SkipItsReverseLegBeforeTheGapCloses) {

@@ -25,6 +25,10 @@ struct TractorObservation {
   /// formation's) speed with the current leg's direction, m/s. It leads the observed speed by the
   /// actuator dead time, so the zone prediction uses it. NaN = unknown (observed speed only).
   double intended_speed = std::numeric_limits<double>::quiet_NaN();
+  /// Distance the tractor still drives before its plan stops it anyway (the next cusp or the route
+  /// end), m >= 0; caps the zone prediction so a tractor may approach its own stopping point near a
+  /// standing one. +inf = unknown.
+  double stop_distance = std::numeric_limits<double>::infinity();
   int pass_index = 0;               ///< 0-based ordinal of the pass in this tractor's own route
   TurnState turn_state = kWorking;  ///< T_F: 0 working, 1..9 headland turn states
   bool route_done = false;          ///< the follower finished its last pass

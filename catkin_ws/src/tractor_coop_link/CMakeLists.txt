@@ -2,11 +2,8 @@ cmake_minimum_required(VERSION 3.10)
 project(tractor_coop_link)
 
 # The link library is ROS-free; catkin only exports it (and the generated LCM headers).
-find_package(catkin REQUIRED COMPONENTS tractor_coop_core)
-# The ROS-free library links only these; the link nodes (nodes/) find the ROS packages below.
-set(LINK_CORE_LIBRARIES ${catkin_LIBRARIES})
-set(LINK_CORE_INCLUDE_DIRS ${catkin_INCLUDE_DIRS})
-find_package(catkin REQUIRED COMPONENTS tractor_coop_core roscpp std_msgs diagnostic_msgs tractor_coop_msgs
+# The ROS packages are for the link nodes (nodes/) only: the library links tractor_coop_core alone.
+find_package(catkin REQUIRED COMPONENTS diagnostic_msgs roscpp std_msgs tractor_coop_core tractor_coop_msgs
   tractor_coop_ros)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
@@ -42,7 +39,7 @@ add_custom_target(${PROJECT_NAME}_lcmgen DEPENDS ${LCM_GEN_HEADERS})
 catkin_package(
   INCLUDE_DIRS include nodes/include ${LCM_GEN_INCLUDE_DIR}
   LIBRARIES ${PROJECT_NAME} ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS tractor_coop_core roscpp std_msgs diagnostic_msgs tractor_coop_msgs tractor_coop_ros
+  CATKIN_DEPENDS diagnostic_msgs roscpp std_msgs tractor_coop_core tractor_coop_msgs tractor_coop_ros
   DEPENDS LCM SODIUM
 )
 
@@ -60,9 +57,9 @@ add_library(${PROJECT_NAME}
 add_dependencies(${PROJECT_NAME} ${PROJECT_NAME}_lcmgen)
 target_include_directories(${PROJECT_NAME} PUBLIC
   ${PROJECT_SOURCE_DIR}/include ${LCM_GEN_INCLUDE_DIR})
-target_include_directories(${PROJECT_NAME} SYSTEM PUBLIC ${LINK_CORE_INCLUDE_DIRS})
+target_include_directories(${PROJECT_NAME} SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME} PUBLIC
-  ${LINK_CORE_LIBRARIES} PkgConfig::LCM PkgConfig::SODIUM Threads::Threads yaml-cpp)
+  ${tractor_coop_core_LIBRARIES} PkgConfig::LCM PkgConfig::SODIUM Threads::Threads yaml-cpp)
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)
 set_target_properties(${PROJECT_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -75,12 +72,13 @@ target_compile_options(tractor_coop_keygen PRIVATE -Wall -Wextra -Werror)
 # the link nodes. The cooperation server links tractor_coop_link_ros too.
 add_library(${PROJECT_NAME}_ros nodes/src/Conversions.cpp nodes/src/LinkEndpoint.cpp)
 target_include_directories(${PROJECT_NAME}_ros PUBLIC ${PROJECT_SOURCE_DIR}/nodes/include)
-target_include_directories(${PROJECT_NAME}_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${PROJECT_NAME} ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
 target_compile_options(${PROJECT_NAME}_ros PRIVATE -Wall -Wextra -Werror)
 foreach(node link_client link_relay)
   add_executable(${node} nodes/${node}_node.cpp)
+  target_include_directories(${node} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(${node} ${PROJECT_NAME}_ros)
   target_compile_options(${node} PRIVATE -Wall -Wextra -Werror)
 endforeach()
@@ -125,6 +123,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(link_lcm_test PRIVATE -Wall -Wextra -Werror)
   # Node-side conversions (CooperationCommand <-> CoopCommand <-> coop_command_t, state, diagnostics).
   catkin_add_gtest(link_conversions_test nodes/test/conversions_test.cpp)
+  target_include_directories(link_conversions_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(link_conversions_test ${PROJECT_NAME}_ros gtest_main)
   target_compile_options(link_conversions_test PRIVATE -Wall -Wextra -Werror)
 endif()

@@ -23,12 +23,12 @@ target_link_libraries(${PROJECT_NAME} ${catkin_LIBRARIES})
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)
 
 add_executable(server nodes/server_node.cpp)
-set_target_properties(server PROPERTIES OUTPUT_NAME tractor_coop_server)
+set_target_properties(server PROPERTIES OUTPUT_NAME ${PROJECT_NAME})
 target_link_libraries(server ${PROJECT_NAME} ${catkin_LIBRARIES})
 add_dependencies(server ${catkin_EXPORTED_TARGETS})
 target_compile_options(server PRIVATE -Wall -Wextra -Werror)
 
-install(TARGETS ${PROJECT_NAME} server
+install(TARGETS server ${PROJECT_NAME}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -42,4 +42,5 @@ if(CATKIN_ENABLE_TESTING)
   # One host: a fake RT1 link client and a fake RT2 state publisher (python) against the real server.
   find_package(rostest REQUIRED)
   add_rostest(test/server.test DEPENDENCIES server)
+  add_rostest(test/server_sim.test DEPENDENCIES server)
 endif()

@@ -76,6 +76,8 @@ int main(int argc, char** argv) {
           server.observeRt2(tractor_coop_link_ros::toObservation(*m), ros::Time::now().toSec());
         });
 
+    // On sim time, now() is 0 until the first /clock: start the cycle schedule from a real time.
+    ros::Time::waitForValid();
     std::string last_hold;
     tractor_coop::CoopStep last_step = tractor_coop::CoopStep::Formation;
     ros::Timer timer = nh.createTimer(ros::Duration(so.period), [&](const ros::TimerEvent& ev) {

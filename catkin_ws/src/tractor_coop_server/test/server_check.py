@@ -12,7 +12,8 @@ import unittest
 
 import rospy
 import rostest
-from tractor_coop_msgs.msg import CoopCommand, SafetyStatus, TractorState
+from rosgraph_msgs.msg import Clock
+from tractor_coop_msgs.msg import CoopCommand, SafetyStatus, SimAck, TractorState
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "..", ".."))
 SCENARIO = os.path.join(REPO, "config", "scenarios", "adjacent_rectangle.yaml")
@@ -58,6 +59,16 @@ class ServerTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("server_check")
+        cls.sim = rospy.get_param("/use_sim_time", False)
+        cls.acks = []
+        if cls.sim:
+            # Sim time: this test is the clock (1 ms of sim time per ms of wall time) and collects the
+            # server's SimAck, which must follow its cycles.
+            cls.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
+            rospy.Subscriber("/sim/ack", SimAck, lambda m: cls.acks.append(m), queue_size=1000)
+            cls.clock_stop = threading.Event()
+            cls.clock_thread = threading.Thread(target=cls._run_clock, daemon=True)
+            cls.clock_thread.start()
         cls.tmp = tempfile.mkdtemp(prefix="tcoop_server_")
         cls.key = os.path.join(cls.tmp, "pair.key")
         subprocess.check_call([binary("tractor_coop_link", "tractor_coop_keygen"), cls.key])
@@ -83,7 +94,19 @@ class ServerTest(unittest.TestCase):
         cls.timer = rospy.Timer(rospy.Duration(0.1), cls._publish)
 
     @classmethod
+    def _run_clock(cls):
+        t0 = time.monotonic()
+        start = 1000.0  # sim time starts far from 0 so a wall-clock stamp would stand out
+        while not cls.clock_stop.is_set():
+            c = Clock()
+            c.clock = rospy.Time.from_sec(start + time.monotonic() - t0)
+            cls.clock_pub.publish(c)
+            cls.clock_stop.wait(0.005)
+
+    @classmethod
     def tearDownClass(cls):
+        if cls.sim:
+            cls.clock_stop.set()
         cls.timer.shutdown()
         for p in cls.procs.values():
             if p.poll() is None:
@@ -153,6 +176,20 @@ class ServerTest(unittest.TestCase):
         # Watchdog timeout plus one server cycle (0.1 s) plus scheduling slack on a loaded 2-core machine.
         self.assertLess(elapsed, WATCHDOG_S + 0.1 + 0.4)
         self.assertFalse(self.status.get().link_ok)
+        if self.sim:
+            # The server ran on the sim clock: its status is stamped in sim time, and it acknowledged
+            # its cycles (period = the scenario's coop period).
+            self.assertLess(abs(self.status.get().header.stamp.to_sec() - rospy.Time.now().to_sec()), 5.0)
+            mine = [a for a in list(self.acks) if a.node == "/server"]
+            self.assertGreater(len(mine), 5)
+            self.assertTrue(all(abs(a.period - 0.1) < 1e-9 for a in mine))
+            stamps = sorted(set(a.stamp.to_sec() for a in mine))
+            self.assertGreater(stamps[0], 999.0)  # the schedule starts from the first /clock, not from 0
+            # One cycle per period of sim time: consecutive acknowledged times are a period apart
+            # (more when the free-running test clock outran a cycle and ros::Timer skipped ahead).
+            steps = [b - a for a, b in zip(stamps, stamps[1:])]
+            self.assertEqual([d for d in steps if d < 0.1 - 1e-6], [])
+            self.assertGreater(len(stamps), 0.5 * (stamps[-1] - stamps[0]) / 0.1)
 
 
 if __name__ == "__main__":

@@ -76,7 +76,8 @@ def count_in_box(img, view, t, x_range, half_width, test):
 
 
 def outline_hits(img, view, t, fp, model):
-    """Fraction of points on the zone outline with a zone-coloured pixel within 2 px."""
+    """Fraction of points on the zone outline with a zone-coloured pixel within 2 px. Text markers and
+    the distance line may cover parts of it: callers accept 45 %."""
     pts = []
     if model == "circle":
         r = math.hypot(0.5 * fp["l_width"], max(fp["l_front"], fp["l_rear"]))
@@ -134,7 +135,7 @@ def check(png, config_dir=None, model="rectangle", sidecar=None):
             results.append(("%s colour is local" % tid, everywhere < 0.2, "%.1f %% of the image" % (100 * everywhere)))
         hits, total = outline_hits(img, view, t, fp, model)
         frac = hits / total if total else 0.0
-        results.append(("%s zone outline" % tid, frac > 0.6, "%d of %d outline samples (%.0f %%)" % (hits, total, 100 * frac)))
+        results.append(("%s zone outline" % tid, frac > 0.45, "%d of %d outline samples (%.0f %%)" % (hits, total, 100 * frac)))
     return results
 
 

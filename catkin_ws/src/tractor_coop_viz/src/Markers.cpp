@@ -56,8 +56,6 @@ std_msgs::ColorRGBA lerp(const std_msgs::ColorRGBA& a, const std_msgs::ColorRGBA
   return rgba(a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t, a.a + (b.a - a.a) * t);
 }
 
-tractor_coop::Pose2 poseOf(const tractor_coop_msgs::TractorState& s) { return {s.pose.x, s.pose.y, s.pose.theta}; }
-
 std::string modelName(const MarkerInputs& in, const MarkerStyle& style) {
   return in.safety && !in.safety->model.empty() ? in.safety->model : style.default_model;
 }
@@ -207,9 +205,14 @@ std::vector<Marker> zoneMarkers(const MarkerInputs& in, const MarkerStyle& style
   int id = 0;
   for (const auto& t : in.tractors) {
     if (!t.state) continue;
-    const tractor_coop::Pose2 pose = poseOf(*t.state);
+    // Drawn in the tractor's own frame and frame-locked, so rviz moves the zone with the tf that also
+    // places the robot model: zone and model never drift apart while the markers are re-published.
+    const tractor_coop::Pose2 pose{0.0, 0.0, 0.0};
+    MarkerStyle local = style;
+    local.frame_id = t.id + "/base_link";
     std::vector<Eigen::Vector2d> outline;
-    Marker f = makeMarker(style, "zone_fill", id, Marker::TRIANGLE_LIST);
+    Marker f = makeMarker(local, "zone_fill", id, Marker::TRIANGLE_LIST);
+    f.frame_locked = true;
     f.color = fill;
     if (model == tractor_coop::SafetyModel::Circle) {
       const double r = tractor_coop::circleRadius(t.footprint);
@@ -229,7 +232,8 @@ std::vector<Marker> zoneMarkers(const MarkerInputs& in, const MarkerStyle& style
       for (int i : {0, 1, 2, 0, 2, 3}) f.points.push_back(point(zone.corners[i].x(), zone.corners[i].y(), 0.0));
     }
     out.push_back(f);
-    Marker o = makeMarker(style, "zone_outline", id, Marker::LINE_STRIP);
+    Marker o = makeMarker(local, "zone_outline", id, Marker::LINE_STRIP);
+    o.frame_locked = true;
     o.scale.x = style.line_width;
     o.color = colour;
     for (const auto& p : outline) o.points.push_back(point(p.x(), p.y(), 0.02));
@@ -327,7 +331,9 @@ visualization_msgs::MarkerArray buildMarkers(const MarkerInputs& in, const Marke
   for (auto&& part : {swathMarkers(in, style), trajectoryMarkers(in, style), zoneMarkers(in, style),
                       distanceMarkers(in, style), statusMarkers(in, style)}) {
     for (auto m : part) {
-      m.header.stamp = stamp;
+      // Frame-locked zones take the latest tf of their tractor (stamp 0): a stamp newer than the last
+      // tf would make rviz drop them as extrapolation into the future.
+      m.header.stamp = m.frame_locked ? ros::Time() : stamp;
       arr.markers.push_back(std::move(m));
     }
   }

@@ -132,7 +132,11 @@ TEST(Markers, RectangleZoneCornersAreTheSafetyModels) {
   const auto zones = tv::zoneMarkers(in, tv::MarkerStyle{});
   const auto outlines = inNamespace(zones, "zone_outline");
   ASSERT_EQ(outlines.size(), 2u);
-  const auto zone = tc::RectangleZone::fromPose({10, 5, 0.3}, footprint(2.3, 3.0, 2.7));
+  // In the tractor's frame, moved by tf: the safety model's corners of a zone at the origin.
+  EXPECT_EQ(outlines[0].header.frame_id, "rt1/base_link");
+  EXPECT_EQ(outlines[1].header.frame_id, "rt2/base_link");
+  EXPECT_TRUE(outlines[0].frame_locked);
+  const auto zone = tc::RectangleZone::fromPose({0, 0, 0}, footprint(2.3, 3.0, 2.7));
   ASSERT_EQ(outlines[0].points.size(), 5u);
   for (int i = 0; i < 4; ++i) {
     EXPECT_NEAR(outlines[0].points[i].x, zone.corners[i].x(), 1e-9);
@@ -149,7 +153,8 @@ TEST(Markers, CircleZoneHasTheEq1Radius) {
   const auto outlines = inNamespace(tv::zoneMarkers(in, tv::MarkerStyle{}), "zone_outline");
   ASSERT_EQ(outlines.size(), 1u);  // only the tractor with a state
   const double r = tc::circleRadius(footprint(2.3, 3.3, 2.4));
-  for (const auto& p : outlines[0].points) EXPECT_NEAR(std::hypot(p.x - 4, p.y + 2), r, 1e-9);
+  EXPECT_EQ(outlines[0].header.frame_id, "rt2/base_link");
+  for (const auto& p : outlines[0].points) EXPECT_NEAR(std::hypot(p.x, p.y), r, 1e-9);
   EXPECT_TRUE(sameColour(outlines[0].color, tv::zoneColour(-0.4, 0.0, 2.0)));  // overlap: red
 }
 
@@ -223,8 +228,9 @@ TEST(Markers, BuildStartsWithDeleteAllAndIdsAreUniquePerNamespace) {
   for (std::size_t i = 1; i < arr.markers.size(); ++i) {
     const auto& m = arr.markers[i];
     EXPECT_TRUE(keys.insert({m.ns, m.id}).second) << m.ns << " " << m.id;
-    EXPECT_EQ(m.header.frame_id, "map");
-    EXPECT_EQ(m.header.stamp, ros::Time(12.5));
+    const bool zone = m.ns == "zone_fill" || m.ns == "zone_outline";
+    EXPECT_EQ(m.header.frame_id, zone ? (m.id == 0 ? "rt1/base_link" : "rt2/base_link") : "map") << m.ns;
+    EXPECT_EQ(m.header.stamp, zone ? ros::Time() : ros::Time(12.5)) << m.ns;
   }
   for (const char* ns : {"swaths", "swath_order", "field", "trajectory/rt1", "trajectory/rt2", "zone_fill", "zone_outline",
                          "distance", "distance_text", "tractor_status", "link"}) {

@@ -66,8 +66,9 @@ std::vector<visualization_msgs::Marker> swathMarkers(const MarkerInputs& in, con
 /// The tractor's current segment and the one after it (the current pass and its turn, or the turn
 /// and the next pass) as a line strip in the tractor's colour; reverse points are drawn white.
 std::vector<visualization_msgs::Marker> trajectoryMarkers(const MarkerInputs& in, const MarkerStyle& style);
-/// Each tractor's safety zone at its current pose (circle: Eq. 1 radius; rectangle: Eq. 3-4 corners)
-/// as a translucent fill plus an outline, coloured by zoneColour of the safety status.
+/// Each tractor (with a state) gets its safety zone (circle: Eq. 1 radius; rectangle: Eq. 3-4 corners)
+/// as a translucent fill plus an outline, coloured by zoneColour of the safety status. They are given
+/// in the tractor's frame "<id>/base_link", frame-locked, so rviz places them with the same tf as the model.
 std::vector<visualization_msgs::Marker> zoneMarkers(const MarkerInputs& in, const MarkerStyle& style);
 /// A line between the two tractors and a text with the antenna and zone distances.
 std::vector<visualization_msgs::Marker> distanceMarkers(const MarkerInputs& in, const MarkerStyle& style);
@@ -75,7 +76,8 @@ std::vector<visualization_msgs::Marker> distanceMarkers(const MarkerInputs& in, 
 std::vector<visualization_msgs::Marker> statusMarkers(const MarkerInputs& in, const MarkerStyle& style);
 
 /// All of the above, preceded by a DELETEALL so markers of a previous update never linger.
-/// Every marker gets style.frame_id and `stamp`; ids are unique within a namespace.
+/// Every marker gets `stamp` and style.frame_id, except the zones: their tractor's base_link, stamp 0
+/// (latest tf). Ids are unique per namespace.
 visualization_msgs::MarkerArray buildMarkers(const MarkerInputs& in, const MarkerStyle& style, const ros::Time& stamp);
 
 }  // namespace tractor_coop_viz

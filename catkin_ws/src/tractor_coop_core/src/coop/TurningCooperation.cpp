@@ -17,12 +17,16 @@ void addReason(std::string& reasons, const std::string& reason) {
   reasons += reasons.empty() ? reason : "; " + reason;
 }
 
-// Straight-line extrapolation at a signed speed (negative: reversing), heading kept, for at most
-// the distance the tractor drives before its plan stops it.
+// Extrapolation along the current arc (curvature k) at a signed speed (negative: reversing), for at
+// most the distance the tractor drives before its plan stops it.
 Pose2 extrapolate(const TractorObservation& o, double speed, double t) {
-  const double travel = std::clamp(speed * t, -o.stop_distance, o.stop_distance);
-  const Eigen::Vector2d p = o.pose.position() + travel * o.pose.heading();
-  return {p.x(), p.y(), o.pose.yaw};
+  const double s = std::clamp(speed * t, -o.stop_distance, o.stop_distance);
+  const double k = o.curvature;
+  const double yaw = o.pose.yaw;
+  if (std::abs(k * s) < 1e-9) return {o.pose.x + s * std::cos(yaw), o.pose.y + s * std::sin(yaw), yaw};
+  const double yaw_end = yaw + k * s;
+  return {o.pose.x + (std::sin(yaw_end) - std::sin(yaw)) / k, o.pose.y + (std::cos(yaw) - std::cos(yaw_end)) / k,
+          yaw_end};
 }
 
 std::string fmt(double v) {

@@ -266,6 +266,30 @@ TEST_P(ByModel, PredictionStopsAtTheTractorsOwnStoppingPoint) {
   EXPECT_THROW(coop.step(0.1, rt1, rt2), InvalidInput);
 }
 
+TEST(TurningCooperation, PredictionFollowsTheCurrentArc) {
+  // RT1 on a 4 m radius left arc heading +y, centre (146, 20): after a quarter circle (6.283 m) it
+  // is at (146, 24) heading -x. RT2 stands at (140, 24.0) heading +x: its front is at 143.3, RT1's
+  // rear (2.7 m behind, now towards +x) at 148.7, front at 143.0: overlapping, so predicted 0.
+  TractorObservation rt1 = obs({150, 20, kPi / 2}, 0, 5, rt1Pass(0));
+  rt1.speed = 6.283185307179586 / 2.5;  // the quarter circle within the 2.5 s horizon
+  rt1.curvature = 0.25;
+  TractorObservation rt2 = obs({140, 24.0, 0}, 0, 1, rt2Pass(0));
+  rt2.speed = 0.0;
+  CooperationOptions o = coopOptions(SafetyModel::Rectangle);
+  o.prediction_horizon = 2.5;
+  TurningCooperation coop(o, pOnly(), kRT1, kRT2);
+  CooperationOutput out = coop.step(0.1, rt1, rt2);
+  EXPECT_GT(out.status.zone_distance, 2.0);
+  EXPECT_NEAR(out.status.predicted_zone_distance, 0.0, 1e-9);
+  EXPECT_TRUE(out.rt2.stop);
+  // Straight on, RT1 would run to (150, 26.3) heading +y: clear of RT2 by 5.55 m in x.
+  rt1.curvature = 0.0;
+  TurningCooperation straight(o, pOnly(), kRT1, kRT2);
+  out = straight.step(0.1, rt1, rt2);
+  EXPECT_GT(out.status.predicted_zone_distance, 2.0);
+  EXPECT_FALSE(out.rt2.stop);
+}
+
 TEST_P(ByModel, PredictionLetsRT1SkipItsReverseLegBeforeTheGapCloses) {
   const SafetyModel model = GetParam();
   TurningCooperation coop(coopOptions(model), pOnly(), kRT1, kRT2);

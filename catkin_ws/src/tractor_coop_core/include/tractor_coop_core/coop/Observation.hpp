@@ -29,6 +29,9 @@ struct TractorObservation {
   /// end), m >= 0; caps the zone prediction so a tractor may approach its own stopping point near a
   /// standing one. +inf = unknown.
   double stop_distance = std::numeric_limits<double>::infinity();
+  /// Curvature the tractor is steering now, 1/m (+ = left, yaw rate / speed); the zone prediction
+  /// follows this arc instead of a straight line (turns are 4 m radius arcs). 0 = straight.
+  double curvature = 0.0;
   int pass_index = 0;               ///< 0-based ordinal of the pass in this tractor's own route
   TurnState turn_state = kWorking;  ///< T_F: 0 working, 1..9 headland turn states
   bool route_done = false;          ///< the follower finished its last pass

@@ -126,4 +126,7 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(link_conversions_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(link_conversions_test ${PROJECT_NAME}_ros gtest_main)
   target_compile_options(link_conversions_test PRIVATE -Wall -Wextra -Werror)
+  # Both link nodes on one host and one roscore over LCM multicast (ttl=0, own port): no root needed.
+  find_package(rostest REQUIRED)
+  add_rostest(nodes/test/link_nodes.test DEPENDENCIES link_client link_relay tractor_coop_keygen)
 endif()

@@ -37,4 +37,10 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(${PROJECT_NAME}_test ${PROJECT_NAME} gtest_main)
   target_compile_definitions(${PROJECT_NAME}_test PRIVATE TRACTOR_COOP_REPO_DIR="${PROJECT_SOURCE_DIR}/../../..")
   target_compile_options(${PROJECT_NAME}_test PRIVATE -Wall -Wextra -Werror)
+  # Separate processes on sim time: ecu_stub + navigator on a loopback bus.
+  find_package(rostest REQUIRED)
+  add_rostest(test/drive_pass_turn.test)
+  add_rostest(test/ecu_timeout.test)
+  catkin_install_python(PROGRAMS test/drive_check.py test/ecu_timeout_check.py
+    DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()

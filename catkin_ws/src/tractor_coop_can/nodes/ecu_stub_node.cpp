@@ -16,6 +16,7 @@
 #include "tractor_coop_core/vehicle/VehicleParams.hpp"
 #include "tractor_coop_core/vehicle/VehiclePlant.hpp"
 #include "tractor_coop_ros/Conversions.hpp"
+#include "tractor_coop_ros/Job.hpp"
 #include "tractor_coop_ros/Params.hpp"
 #include "tractor_coop_ros/SimAcknowledger.hpp"
 
@@ -54,13 +55,28 @@ NodeOptions readOptions(const ros::NodeHandle& pnh) {
   }
   o.bus = requireParam<std::string>(pnh, "bus");
   o.loopback.directory = optionalParam<std::string>(pnh, "bus_directory", o.loopback.directory);
-  const auto config = tractor_coop::YamlReader::fromFile(requireParam<std::string>(pnh, "tractor_config"));
-  o.vehicle = tractor_coop::VehicleParams::fromYaml(config);
-  o.gnss = tractor_coop::GnssParams::fromYaml(config);
-  o.start.x = tractor_coop::requireFinite(pnh.resolveName("start_x"), optionalParam<double>(pnh, "start_x", 0.0));
-  o.start.y = tractor_coop::requireFinite(pnh.resolveName("start_y"), optionalParam<double>(pnh, "start_y", 0.0));
-  o.start.yaw = tractor_coop::requireFinite(pnh.resolveName("start_yaw"), optionalParam<double>(pnh, "start_yaw", 0.0));
-  o.seed = optionalParam<int>(pnh, "seed", 1);
+  if (pnh.hasParam("scenario_file")) {
+    // A job: the tractor's config, its start pose in the plan and the noise seed (rt2: seed + 1,
+    // as in the batch simulator) all come from the scenario, so they cannot disagree with it.
+    const std::string id = requireParam<std::string>(pnh, "tractor_id");
+    const tractor_coop_ros::Job job =
+        tractor_coop_ros::loadJob(pnh.resolveName("scenario_file"), requireParam<std::string>(pnh, "scenario_file"));
+    const tractor_coop::TractorConfig& tractor = job.tractor(pnh.resolveName("tractor_id"), id);
+    o.vehicle = tractor.vehicle;
+    o.gnss = tractor.gnss;
+    for (std::size_t i = 0; i < job.plan.routes.size(); ++i)
+      if (job.plan.routes[i].tractor_id == id) o.start = job.plan.start_poses.at(i);
+    o.seed = static_cast<int>(job.scenario.sim.seed) + (id == "rt2" ? 1 : 0);
+  } else {
+    const auto config = tractor_coop::YamlReader::fromFile(requireParam<std::string>(pnh, "tractor_config"));
+    o.vehicle = tractor_coop::VehicleParams::fromYaml(config);
+    o.gnss = tractor_coop::GnssParams::fromYaml(config);
+    o.start.x = tractor_coop::requireFinite(pnh.resolveName("start_x"), optionalParam<double>(pnh, "start_x", 0.0));
+    o.start.y = tractor_coop::requireFinite(pnh.resolveName("start_y"), optionalParam<double>(pnh, "start_y", 0.0));
+    o.start.yaw =
+        tractor_coop::requireFinite(pnh.resolveName("start_yaw"), optionalParam<double>(pnh, "start_yaw", 0.0));
+    o.seed = optionalParam<int>(pnh, "seed", 1);
+  }
   o.cycle_period = tractor_coop::requireInRange(pnh.resolveName("cycle_period"),
                                                 optionalParam<double>(pnh, "cycle_period", 0.01), 0.001, 0.1);
   o.ecu.ecu_address = readAddress(pnh, "ecu_address", can::kTractorEcuAddress);
@@ -108,6 +124,11 @@ class EcuStubNode {
     const double dt = last_.isZero() ? options_.cycle_period : (event.current_expected - last_).toSec();
     last_ = event.current_expected;
     if (dt > 0.0) ecu_->step(dt);
+    // ROS time of the cycle that took the last valid command (frames are taken at cycle start).
+    if (ecu_->lastValidCommandTime() != last_command_plant_) {
+      last_command_plant_ = ecu_->lastValidCommandTime();
+      last_command_ros_ = event.current_expected;
+    }
     if (ecu_->counters().totalRejected() != rejected_) {
       rejected_ = ecu_->counters().totalRejected();
       ROS_WARN_THROTTLE(5.0, "ecu_stub: %llu CAN frames rejected so far (not applied)",
@@ -115,6 +136,8 @@ class EcuStubNode {
     }
     if (ecu_->commandsLost() && !was_lost_ && had_commands_) ROS_WARN("ecu_stub: navigator commands lost: stopping");
     had_commands_ = had_commands_ || !ecu_->commandsLost();
+    if (ecu_->holding() && hold_started_.isZero()) hold_started_ = event.current_expected;
+    if (!ecu_->holding()) hold_started_ = ros::Time(0);
     was_lost_ = ecu_->commandsLost();
     if (ecu_->statusCyclesSent() != status_cycles_) {
       status_cycles_ = ecu_->statusCyclesSent();
@@ -137,11 +160,8 @@ class EcuStubNode {
     msg.commands_lost = ecu_->commandsLost();
     msg.holding = ecu_->holding();
     msg.reason = ecu_->holdReason();
-    const double last = ecu_->lastValidCommandTime();
-    if (last >= 0.0) {
-      const double age = plant_.time() - last;
-      msg.last_valid_command = now.toSec() > age ? now - ros::Duration(age) : ros::Time(0, 1);
-    }
+    msg.hold_started = hold_started_;
+    msg.last_valid_command = last_command_ros_;
     msg.speed = plant_.speed();
     const auto& c = ecu_->counters();
     msg.frames_received = c.accepted + c.totalRejected();
@@ -167,6 +187,9 @@ class EcuStubNode {
   ros::Publisher gnss_pub_, truth_pub_, status_pub_;
   ros::Timer timer_;
   ros::Time last_;
+  ros::Time hold_started_;
+  double last_command_plant_ = -1.0;
+  ros::Time last_command_ros_;  // 0 = never  // first ECU cycle of the current hold (0 = not holding)
   double next_gnss_ = 0.0;
   std::uint64_t rejected_ = 0;
   std::uint64_t status_cycles_ = 0;

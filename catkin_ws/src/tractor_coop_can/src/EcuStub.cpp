@@ -71,7 +71,9 @@ void EcuStub::step(double dt) {
     const DecodeResult r = decoder_.decode(frame);
     if (r.ok()) apply(r.frame->message, now);
   }
-  const auto stale = [&](double last) { return last < 0.0 || now - last > options_.command_timeout; };
+  // Lost once a full command_timeout has passed without a valid command (1 ns slack for rounding),
+  // so the stop starts within the timeout, not one cycle after it.
+  const auto stale = [&](double last) { return last < 0.0 || now - last >= options_.command_timeout - 1e-9; };
   lost_ = stale(last_guidance_) || stale(last_speed_);
   const bool brake = functions_.brake == BitState::kOn;
   const bool engine_stopped = functions_.engine_stop == BitState::kOn;

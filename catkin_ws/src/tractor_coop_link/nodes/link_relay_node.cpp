@@ -5,7 +5,7 @@
 // "link lost") and releases it once the link is healthy again.
 #include <ros/ros.h>
 
-#include <atomic>
+#include <mutex>
 
 #include "tractor_coop_link_ros/Conversions.hpp"
 #include "tractor_coop_link_ros/LinkEndpoint.hpp"
@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
     tractor_coop_link_ros::LinkEndpoint endpoint(options, nh);
     ros::Publisher peer_state_pub = nh.advertise<tractor_coop_msgs::TractorState>(peer + "/state", 10);
     ros::Publisher own_command_pub = nh.advertise<tractor_coop_msgs::CoopCommand>("coop/command", 10);
-    std::atomic<bool> link_stop{true};
+    std::mutex mutex;  // link_stop and RT2's command publications (link thread and hold timer)
+    bool link_stop = true;
 
     const auto commandOwn = [&](bool stop) {
       tractor_coop::CooperationCommand c;
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
       peer_state_pub.publish(tractor_coop_link_ros::fromLcm(s, peer, frame));
     });
     endpoint.onStopChange([&](bool stop, const std::string& state) {
+      std::lock_guard<std::mutex> lock(mutex);
       link_stop = stop;
       if (stop)
         ROS_WARN_STREAM("link_relay " << self << ": link " << state << ": commanding " << self << " to stop");
@@ -52,6 +54,7 @@ int main(int argc, char** argv) {
           endpoint.sendState(tractor_coop_link_ros::toLcm(*m, endpoint.stopRequired()));
         });
     ros::WallTimer hold_timer = nh.createWallTimer(ros::WallDuration(hold_period), [&](const ros::WallTimerEvent&) {
+      std::lock_guard<std::mutex> lock(mutex);  // never a stale stop after the release
       if (link_stop) commandOwn(true);
     });
 

@@ -70,6 +70,19 @@ int main(int argc, char** argv) {
       }
       rt1_state_pub.publish(m);
     });
+    // The cycle holds both on link loss anyway; this stops RT2 at once instead of at the next cycle.
+    // Serialises RT2's command publications: a cycle that read "healthy" just before the loss
+    // publishes before this stop, never after it.
+    std::mutex publish_mutex;
+    endpoint.onStopChange([&](bool stop, const std::string& state) {
+      if (!stop) return;
+      std::lock_guard<std::mutex> lock(publish_mutex);
+      tractor_coop::CooperationCommand hold;
+      hold.stop = true;
+      hold.wait_reason = "link lost";
+      rt2_cmd_pub.publish(tractor_coop_link_ros::toMessage(hold, "rt2", ros::Time::now()));
+      ROS_WARN_STREAM("server: link " << state << ": commanding rt2 to stop");
+    });
     ros::Subscriber rt2_sub = nh.subscribe<tractor_coop_msgs::TractorState>(
         "rt2/state", 10, [&](const tractor_coop_msgs::TractorState::ConstPtr& m) {
           std::lock_guard<std::mutex> lock(mutex);
@@ -82,6 +95,7 @@ int main(int argc, char** argv) {
     tractor_coop::CoopStep last_step = tractor_coop::CoopStep::Formation;
     ros::Timer timer = nh.createTimer(ros::Duration(so.period), [&](const ros::TimerEvent& ev) {
       const ros::Time now = ev.current_real.isZero() ? ros::Time::now() : ev.current_real;
+      std::lock_guard<std::mutex> publish_lock(publish_mutex);
       tractor_coop_server::ServerCycle c;
       {
         std::lock_guard<std::mutex> lock(mutex);

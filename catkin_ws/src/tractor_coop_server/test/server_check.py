@@ -175,7 +175,8 @@ class ServerTest(unittest.TestCase):
         rospy.loginfo("server: link lost -> RT2 stop after %.3f s (watchdog %.2f s)", elapsed, WATCHDOG_S)
         # Watchdog timeout plus one server cycle (0.1 s) plus scheduling slack on a loaded 2-core machine.
         self.assertLess(elapsed, WATCHDOG_S + 0.1 + 0.4)
-        self.assertFalse(self.status.get().link_ok)
+        wait_for(lambda: not self.status.get().link_ok and self.status.get().rt2_wait_reason == "link lost", 2.0,
+                 "safety_status link_ok false, RT2 waiting for the link")
         if self.sim:
             # The server ran on the sim clock: its status is stamped in sim time, and it acknowledged
             # its cycles (period = the scenario's coop period).

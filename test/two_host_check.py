@@ -266,12 +266,33 @@ def check(a):
         assert int(after1["accepted_state"]) - int(before1["accepted_state"]) < 100, (before1, after1)
         assert state_of(ev1) == "healthy" and state_of(ev2) == "healthy"
 
+    def rogue():
+        # A second RT1 on RT1's computer with a key of its own: everything it sends reaches RT2 and
+        # is dropped there as bad_tag; the real link stays healthy and RT1 stays released.
+        key = os.path.join(a.dir, "rogue.key")
+        subprocess.check_call([a.keygen, key], stdout=subprocess.DEVNULL)
+        before = int(diag_of(ev2).get("dropped_bad_tag", 0))
+        t0 = time.monotonic()
+        env = dict(os.environ, ROS_MASTER_URI="http://%s:11311" % a.ip1, ROS_IP=a.ip1, ROS_HOSTNAME=a.ip1)
+        p = subprocess.Popen(["ip", "netns", "exec", a.ns1, a.client, "__ns:=/rogue", "_key_file:=" + key,
+                              "_lcm_url:=" + a.url], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            wait_for(lambda: int(diag_of(ev2).get("dropped_bad_tag", 0)) - before >= 10, 10.0, "RT2 drops the rogue as bad_tag")
+        finally:
+            p.terminate()
+            p.wait(10)
+        figures["rogue_bad_tag_dropped_rt2"] = int(diag_of(ev2).get("dropped_bad_tag", 0)) - before
+        assert ev2.first(lambda e: e["kind"] == "link_state" and e["state"] != "healthy", t0) is None, "RT2's link broke"
+        assert ev1.first(lambda e: e["kind"] == "cmd" and e["stop"], t0) is None, "RT1 was stopped"
+        assert ev2.first(lambda e: e["kind"] == "cmd" and e["stop"], t0) is None, "RT2 was stopped"
+
     t_start = time.monotonic()
     ok = case("pairing", pairing)
     ok = ok and case("state_and_commands_flow_both_ways", flow)
     ok = ok and case("veth_down_both_stop_within_watchdog", outage)
     ok = ok and case("veth_up_both_resume_after_resume_time", recovery)
-    ok and case("lcm_logger_recording_replayed_is_rejected", replay)
+    ok = ok and case("lcm_logger_recording_replayed_is_rejected", replay)
+    ok and case("rogue_sender_with_wrong_key_is_rejected", rogue)
     print("figures:", json.dumps(figures, sort_keys=True))
     failures = sum(1 for c in cases if c[2])
     with open(a.out, "w") as f:
@@ -285,7 +306,7 @@ def check(a):
             f.write("</testcase>\n")
         f.write("  <system-out>%s</system-out>\n" % sax.escape(json.dumps(figures, sort_keys=True)))
         f.write("</testsuite>\n")
-    return 0 if failures == 0 and len(cases) == 5 else 1
+    return 0 if failures == 0 and len(cases) == 6 else 1
 
 
 def main():
@@ -304,6 +325,9 @@ def main():
     p.add_argument("--logger-pid", type=int, required=True)
     p.add_argument("--watchdog", type=float, required=True)
     p.add_argument("--resume", type=float, required=True)
+    p.add_argument("--ip1", required=True)
+    p.add_argument("--client", required=True)
+    p.add_argument("--keygen", required=True)
     return check(p.parse_args())
 
 

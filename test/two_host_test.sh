@@ -5,7 +5,7 @@
 # drives it: state and commands flow both ways, the veth goes down (both sides report link lost
 # and command stop within the watchdog time), comes back (both resume after resume_after_s), and
 # an lcm-logger recording replayed with lcm-logplayer is rejected by the live link but seen by a
-# plain LCM subscriber. Needs root (ip netns). Usage: two_host_test.sh <junit.xml>
+# plain LCM subscriber, and a rogue RT1 with another key is rejected (bad_tag). Needs root (ip netns). Usage: two_host_test.sh <junit.xml>
 set -u
 OUT=$(realpath -m "${1:-/tmp/two_host_test.xml}")
 HERE=$(cd "$(dirname "$0")" && pwd)
@@ -110,7 +110,7 @@ inns $NS1 $IP1 "$TMP/agent_rt1.log" $PY "$HERE/two_host_check.py" agent rt1 "$TM
 inns $NS2 $IP2 "$TMP/agent_rt2.log" $PY "$HERE/two_host_check.py" agent rt2 "$TMP/events_rt2.jsonl"
 
 $PY "$HERE/two_host_check.py" check --out "$OUT" --dir "$TMP" --ns1 $NS1 --ns2 $NS2 --veth1 $V1 --veth2 $V2 \
-  --url "$URL" --logger-pid "$LOGGER_PID" --watchdog 0.5 --resume 1.0
+  --url "$URL" --logger-pid "$LOGGER_PID" --watchdog 0.5 --resume 1.0 --ip1 $IP1 --client "$CLIENT" --keygen "$KEYGEN"
 rc=$?
 if [ $rc -ne 0 ]; then
   for f in link_client link_relay agent_rt1 agent_rt2; do echo "---- $f.log (tail)"; tail -n 30 "$TMP/$f.log"; done

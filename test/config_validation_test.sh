@@ -1,0 +1,219 @@
+#!/usr/bin/env bash
+# Config validation at start-up (issue 9). Two parts, one JUnit file ($1):
+#  1. config_validation_test (test/config_validation_test.cpp, built by tractor_coop_gnss): the
+#     table of bad configurations, each loaded as the nodes load it, each failing with an error
+#     naming the parameter.
+#  2. The real navigator node started with bad parameters (wrong CAN interface name, missing
+#     scenario, bad scenario values, ...) on a loopback CAN bus that `loopback_can dump` watches:
+#     it must exit non-zero, name the parameter in its output, and put zero frames on the bus. A
+#     control run with good parameters must put frames on the same bus (the listener works).
+# Usage: config_validation_test.sh <junit.xml>
+set -u
+OUT=$(realpath -m "${1:-/tmp/config_validation_test.xml}")
+HERE=$(cd "$(dirname "$0")" && pwd)
+REPO=$(cd "$HERE/.." && pwd)
+export PATH=/usr/sbin:/usr/bin:/sbin:/bin:$PATH
+
+if ! rospack find tractor_coop_gnss > /dev/null 2>&1; then
+  for ws in "${TCOOP_WS:-}" "$REPO/catkin_ws"; do
+    [ -n "$ws" ] && [ -f "$ws/devel/setup.bash" ] && { source "$ws/devel/setup.bash"; break; }
+  done
+fi
+
+exec /usr/bin/python3 - "$OUT" "$REPO" <<'PY'
+import os
+import queue
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import xml.etree.ElementTree as ET
+import xml.sax.saxutils as su
+
+out_file, repo = sys.argv[1], sys.argv[2]
+cases = []  # (name, failure or None)
+tmp = tempfile.mkdtemp(prefix="tcoop_cfgval.")
+procs = []
+
+
+def find(pkg, exe):
+    p = subprocess.run(["catkin_find", "--first-only", pkg, exe], stdout=subprocess.PIPE, text=True)
+    path = p.stdout.strip()
+    return path if path and os.access(path, os.X_OK) else None
+
+
+def finish(code):
+    for p in procs:
+        if p.poll() is None:
+            p.send_signal(signal.SIGINT)
+    for p in procs:
+        try:
+            p.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            p.kill()
+    shutil.rmtree(tmp, ignore_errors=True)
+    failures = sum(1 for _, f in cases if f is not None)
+    with open(out_file, "w") as f:
+        f.write('<?xml version="1.0" encoding="utf-8"?>\n<testsuite name="config_validation_test" tests="%d" '
+                'failures="%d" errors="0" skipped="0">\n' % (len(cases), failures))
+        for name, failure in cases:
+            f.write('  <testcase classname="config_validation_test" name=%s>' % su.quoteattr(name))
+            if failure is not None:
+                f.write('<failure message=%s>%s</failure>' % (su.quoteattr(failure[:200]), su.escape(failure)))
+            f.write('</testcase>\n')
+        f.write('</testsuite>\n')
+    print("config_validation_test: %d cases, %d failed" % (len(cases), failures))
+    sys.exit(1 if failures or code else 0)
+
+
+# ---- 1. the table (gtest) -------------------------------------------------------------------
+table = find("tractor_coop_gnss", "config_validation_test")
+if table is None:
+    cases.append(("table.build", "config_validation_test not built (tractor_coop_gnss with CATKIN_ENABLE_TESTING)"))
+else:
+    xml_out = os.path.join(tmp, "table.xml")
+    p = subprocess.run([table, "--gtest_output=xml:" + xml_out], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                       text=True, timeout=600)
+    print(p.stdout[-6000:])
+    try:
+        for case in ET.parse(xml_out).getroot().iter("testcase"):
+            fail = case.find("failure")
+            cases.append(("table." + case.get("classname", "") + "." + case.get("name", ""),
+                          None if fail is None else (fail.get("message") or "failed")))
+    except (OSError, ET.ParseError) as e:
+        cases.append(("table.run", "no result from %s (exit %d): %s" % (table, p.returncode, e)))
+
+# ---- 2. the navigator node ------------------------------------------------------------------
+navigator = find("tractor_coop_nav", "navigator")
+dump = find("tractor_coop_can", "loopback_can")
+if navigator is None or dump is None:
+    cases.append(("navigator.build", "navigator or loopback_can not built"))
+    finish(1)
+
+with socket.socket() as s:  # a free port for a private roscore
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_HOSTNAME="127.0.0.1",
+           ROS_LOG_DIR=os.path.join(tmp, "log"))
+procs.append(subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL, start_new_session=True))
+deadline = time.monotonic() + 60
+while subprocess.run(["rosparam", "list"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode:
+    if time.monotonic() > deadline:
+        cases.append(("navigator.roscore", "roscore did not come up in 60 s"))
+        finish(1)
+    time.sleep(0.2)  # polling the master's start, not synchronising on it
+
+bus = "cfgcheck_%d" % os.getpid()
+listener = subprocess.Popen([dump, "dump", bus], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            start_new_session=True)
+procs.append(listener)
+lines = queue.Queue()
+threading.Thread(target=lambda: [lines.put(l) for l in listener.stdout], daemon=True).start()
+first = lines.get(timeout=30)
+if not first.startswith("# listening"):
+    cases.append(("navigator.listener", "loopback_can dump did not start: " + first))
+    finish(1)
+frames = []
+
+
+def drain():
+    while True:
+        try:
+            frames.append(lines.get_nowait())
+        except queue.Empty:
+            return
+
+
+scenario = os.path.join(repo, "config", "scenarios", "adjacent_rectangle.yaml")
+bad_scenario = os.path.join(tmp, "bad_spacing.yaml")
+with open(bad_scenario, "w") as f:
+    f.write("name: bad_spacing\nfield: %s/config/fields/paper.yaml\n"
+            "tractors: {rt1: %s/config/tractors/rt1.yaml, rt2: %s/config/tractors/rt2.yaml}\n"
+            "formation: {set_spacing: 6.0}\n" % (repo, repo, repo))
+bad_order = os.path.join(tmp, "bad_order.yaml")
+with open(bad_order, "w") as f:
+    f.write("name: bad_order\nfield: %s/config/fields/paper.yaml\nplanner: {order: zigzag}\n"
+            "tractors: {rt1: %s/config/tractors/rt1.yaml, rt2: %s/config/tractors/rt2.yaml}\n" % (repo, repo, repo))
+
+good = {"tractor_id": "rt1", "scenario_file": scenario, "can_driver": "loopback", "can_interface": bus}
+# (name, parameter overrides (None deletes), text the output must contain)
+bad_runs = [
+    ("wrong_can_interface_name", {"can_interface": "can0/../etc"}, "can_interface"),
+    ("empty_can_interface", {"can_interface": ""}, "can_interface"),
+    ("socketcan_interface_missing", {"can_driver": "socketcan", "can_interface": "nosuchcan7"}, "nosuchcan7"),
+    ("unknown_can_driver", {"can_driver": "usb"}, "can_driver"),
+    ("missing_can_interface", {"can_interface": None}, "can_interface"),
+    ("missing_scenario_file_param", {"scenario_file": None}, "scenario_file"),
+    ("scenario_file_does_not_exist", {"scenario_file": os.path.join(tmp, "no_such_scenario.yaml")},
+     "no_such_scenario.yaml"),
+    ("scenario_spacing_below_eq17", {"scenario_file": bad_scenario}, "formation.set_spacing"),
+    ("scenario_unknown_pass_order", {"scenario_file": bad_order}, "planner.order"),
+    ("unknown_tractor_id", {"tractor_id": "rt3"}, "tractor_id"),
+    ("control_period_too_long", {"control_period": 5.0}, "control_period"),
+    ("ecu_address_out_of_range", {"ecu_address": 300}, "ecu_address"),
+]
+
+
+def navigator_args(params):
+    args = [navigator, "__name:=navigator"]
+    for k, v in params.items():
+        if v is None:
+            continue
+        if isinstance(v, str):
+            v = "'%s'" % v if v == "" else v
+        args.append("_%s:=%s" % (k, v))
+    return args
+
+
+for name, override, expected in bad_runs:
+    params = dict(good)
+    params.update(override)
+    drain()
+    before = len(frames)
+    try:
+        p = subprocess.run(navigator_args(params), env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                           text=True, timeout=60)
+        rc, text = p.returncode, p.stdout
+    except subprocess.TimeoutExpired as e:
+        rc, text = None, (e.stdout or "")
+    # Frames the navigator sent before it exited are in the listener's queue by now (the loopback
+    # bus delivers on send); one more listener read would only wait for nothing.
+    drain()
+    sent = len(frames) - before
+    failure = None
+    if rc is None:
+        failure = "navigator did not exit within 60 s"
+    elif rc == 0:
+        failure = "navigator exited 0"
+    elif expected not in text:
+        failure = "output does not name %s: %s" % (expected, text.strip()[-600:])
+    elif sent:
+        failure = "%d CAN frames on the bus before the exit: %s" % (sent, frames[before:before + 3])
+    cases.append(("navigator." + name, failure))
+    print("navigator %-32s rc=%s frames=%d %s" % (name, rc, sent, "ok" if failure is None else "FAILED: " + failure))
+    print("   " + (text.strip().splitlines() or [""])[-1][:300])
+
+# Control: good parameters put command frames on the bus the listener watches.
+control = subprocess.Popen(navigator_args(good), env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                           start_new_session=True)
+procs.append(control)
+drain()
+before = len(frames)
+seen = None
+deadline = time.monotonic() + 30
+while time.monotonic() < deadline and control.poll() is None:
+    try:
+        seen = lines.get(timeout=1.0)
+        break
+    except queue.Empty:
+        pass
+failure = None if seen else "no frame on %s from a navigator with good parameters (exit %s)" % (bus, control.poll())
+cases.append(("navigator.control_good_parameters_send_frames", failure))
+print("navigator control: %s" % (("first frame " + seen.strip()) if seen else failure))
+finish(0)
+PY

@@ -7,6 +7,7 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>geometry_msgs</depend>
   <depend>roscpp</depend>
   <depend>rosgraph_msgs</depend>
   <depend>tractor_coop_core</depend>

@@ -105,19 +105,38 @@ const RecorderPass* RunRecorder::passAt(std::size_t tractor, std::size_t segment
   return nullptr;
 }
 
-// Counts a pass as covered when the tractor left it near its end and stayed on its swath (the
-// batch simulator's rule: no more than 1 m short of the end, |lateral error| < half a swath).
-void RunRecorder::accountPassExit(std::size_t tractor, std::size_t segment) {
+// Coverage, with the batch simulator's criteria (reached to within 1 m of the pass end, |lateral
+// error| below half a swath on it), judged on the furthest point reached along the pass line. The
+// navigator reports the segment it commands, which runs the dead time ahead of the vehicle, so
+// the progress still counts on the next segment while the vehicle is on the pass line.
+void RunRecorder::trackCoverage(std::size_t tractor, const RecorderTractorSample& x) {
   Tractor& t = tr_[tractor];
-  const RecorderPass* pass = passAt(tractor, segment);
-  if (pass != nullptr) {
-    const Eigen::Vector2d u = (pass->end - pass->start).normalized();
-    const double to_end = (pass->end - t.pose.position()).dot(u);
-    if (to_end < 1.0 && t.pass_max_abs_lat < 0.5 * o_.swath_width && pass->swath >= 0 &&
-        pass->swath < static_cast<int>(coverage_.size()))
-      ++coverage_[static_cast<std::size_t>(pass->swath)];
+  const RecorderPass* on = passAt(tractor, x.segment);
+  if (on != nullptr && on != t.eval_pass) {
+    judgePass(tractor);
+    t.eval_pass = on;
+    t.pass_progress = -std::numeric_limits<double>::infinity();
+    t.pass_max_abs_lat = 0.0;
   }
-  t.pass_max_abs_lat = 0.0;
+  if (t.eval_pass == nullptr || x.segment > t.eval_pass->segment + 1) return;
+  const Eigen::Vector2d d = t.eval_pass->end - t.eval_pass->start;
+  const Eigen::Vector2d u = d.normalized();
+  const Eigen::Vector2d r = x.pose.position() - t.eval_pass->start;
+  const double across = u.x() * r.y() - u.y() * r.x();
+  if (std::fabs(across) < 0.5 * o_.swath_width) t.pass_progress = std::max(t.pass_progress, r.dot(u));
+  if (x.segment == t.eval_pass->segment && x.turn_state == kWorking)
+    t.pass_max_abs_lat = std::max(t.pass_max_abs_lat, std::fabs(x.lateral_error));
+}
+
+void RunRecorder::judgePass(std::size_t tractor) {
+  Tractor& t = tr_[tractor];
+  if (t.eval_pass == nullptr) return;
+  const RecorderPass& p = *t.eval_pass;
+  const double length = (p.end - p.start).norm();
+  if (t.pass_progress > length - 1.0 && t.pass_max_abs_lat < 0.5 * o_.swath_width && p.swath >= 0 &&
+      p.swath < static_cast<int>(coverage_.size()))
+    ++coverage_[static_cast<std::size_t>(p.swath)];
+  t.eval_pass = nullptr;
 }
 
 void RunRecorder::add(const RecorderSample& s) {
@@ -159,10 +178,10 @@ void RunRecorder::add(const RecorderSample& s) {
     t.metrics.distance_travelled += std::fabs(x.speed) * dt;
     t.metrics.skipped_turn_steps = std::max(t.metrics.skipped_turn_steps, x.skipped_turn_steps);
     const double e = x.lateral_error;
+    trackCoverage(i, x);
     if (x.turn_state == kWorking) {
       t.lat_sq_pass += e * e;
       ++t.lat_n_pass;
-      t.pass_max_abs_lat = std::max(t.pass_max_abs_lat, std::fabs(e));
       t.metrics.max_abs_lateral_pass = std::max(t.metrics.max_abs_lateral_pass, std::fabs(e));
     } else {
       t.lat_sq_turn += e * e;
@@ -187,12 +206,9 @@ void RunRecorder::add(const RecorderSample& s) {
       ++t.turns_done;
     }
     t.turning = turning;
-    if (x.segment != t.segment) {
-      accountPassExit(i, t.segment);
-      t.segment = x.segment;
-    }
+    t.segment = x.segment;
     if (x.route_done) {
-      accountPassExit(i, t.segment);
+      judgePass(i);
       t.done = true;
       t.metrics.route_done = true;
       t.metrics.finish_time = s.t;

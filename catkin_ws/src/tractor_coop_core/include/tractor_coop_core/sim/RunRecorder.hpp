@@ -107,12 +107,15 @@ class RunRecorder {
     double lat_sq_pass = 0.0, lat_sq_turn = 0.0;
     long lat_n_pass = 0, lat_n_turn = 0;
     double pass_max_abs_lat = 0.0;
+    const RecorderPass* eval_pass = nullptr;  // the pass being judged for coverage
+    double pass_progress = 0.0;               // m, furthest point reached along it
     std::size_t segment = 0;
     Pose2 pose;
   };
 
   const RecorderPass* passAt(std::size_t tractor, std::size_t segment) const;
-  void accountPassExit(std::size_t tractor, std::size_t segment);
+  void trackCoverage(std::size_t tractor, const RecorderTractorSample& x);
+  void judgePass(std::size_t tractor);
 
   RunRecorderOptions o_;
   std::array<Tractor, 2> tr_;

@@ -1,0 +1,282 @@
+// metrics_recorder: samples the simulated field job through the ROS graph (true poses from the stub
+// ECUs, navigator states, the server's safety status), computes the batch simulator's metrics with
+// the core RunRecorder, writes metrics.json and timeseries.csv, keeps a one-line progress file,
+// and ends the run (it is required="true" in the launch files) when every route is done, or fails
+// loudly on the time limit or a stall. A lock-step participant: the sim clock waits for its samples.
+#include <geometry_msgs/PoseStamped.h>
+#include <ros/ros.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include <std_msgs/String.h>
+
+#include "tractor_coop_core/sim/RunRecorder.hpp"
+#include "tractor_coop_msgs/CoopCommand.h"
+#include "tractor_coop_msgs/SafetyStatus.h"
+#include "tractor_coop_msgs/TractorState.h"
+#include "tractor_coop_ros/Conversions.hpp"
+#include "tractor_coop_ros/Job.hpp"
+#include "tractor_coop_ros/Params.hpp"
+#include "tractor_coop_ros/SimAcknowledger.hpp"
+
+namespace {
+
+using tractor_coop_ros::optionalParam;
+using tractor_coop_ros::requireParam;
+
+/// Validated parameters of the node.
+struct RecorderNodeOptions {
+  std::string scenario_file;
+  std::string out_dir;
+  std::string progress_file;      // "" = none
+  double sample_period = 0.1;     // s of sim time between samples
+  double time_limit = 7200.0;     // s of sim time; still running then = failure
+  double stall_timeout = 300.0;   // s of sim time with no tractor moving and routes not done = failure
+  double expected_total_time = 0.0;  // s, for the ETA (e.g. the batch simulator's); 0 = from progress
+  double progress_period = 0.5;   // wall s between progress-file updates
+  std::string run_name;           // shown in the progress line
+  bool wait_for_link = false;     // hold the clock until rt1/link_state and rt2/link_state are "healthy"
+};
+
+/// What the recorder last heard about one tractor.
+struct TractorInputs {
+  bool have_state = false, have_truth = false;
+  tractor_coop_msgs::TractorState state;
+  tractor_coop::Pose2 truth;
+  int skips = 0;
+  bool last_skip = false;
+};
+
+std::string fmt(const char* f, double a) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, a);
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return tractor_coop_ros::runNode(argc, argv, "metrics_recorder", [](ros::NodeHandle& nh, ros::NodeHandle& pnh) {
+    RecorderNodeOptions o;
+    o.scenario_file = requireParam<std::string>(pnh, "scenario_file");
+    const tractor_coop_ros::Job job = tractor_coop_ros::loadJob(pnh.resolveName("scenario_file"), o.scenario_file);
+    o.out_dir = requireParam<std::string>(pnh, "out_dir");
+    o.progress_file = optionalParam<std::string>(pnh, "progress_file", "");
+    o.sample_period = optionalParam<double>(pnh, "sample_period", job.scenario.sim.nav_period);
+    tractor_coop::requireInRange(pnh.resolveName("sample_period"), o.sample_period, 0.01, 1.0);
+    o.time_limit = optionalParam<double>(pnh, "time_limit", job.scenario.sim.time_limit);
+    tractor_coop::requirePositive(pnh.resolveName("time_limit"), o.time_limit);
+    o.stall_timeout = optionalParam<double>(pnh, "stall_timeout", o.stall_timeout);
+    tractor_coop::requirePositive(pnh.resolveName("stall_timeout"), o.stall_timeout);
+    o.expected_total_time = optionalParam<double>(pnh, "expected_total_time", 0.0);
+    tractor_coop::requireNonNegative(pnh.resolveName("expected_total_time"), o.expected_total_time);
+    o.progress_period = optionalParam<double>(pnh, "progress_period", o.progress_period);
+    tractor_coop::requireInRange(pnh.resolveName("progress_period"), o.progress_period, 0.05, 60.0);
+    o.run_name = optionalParam<std::string>(pnh, "run_name", job.scenario.name);
+    o.wait_for_link = optionalParam<bool>(pnh, "wait_for_link", false);
+    std::filesystem::create_directories(o.out_dir);
+    // Files of an earlier run would look like this run's result to whoever waits for them.
+    for (const char* f : {"metrics.json", "timeseries.csv", "run_info.json"}) std::filesystem::remove(o.out_dir + "/" + f);
+    if (!o.progress_file.empty()) std::filesystem::remove(o.progress_file);
+
+    const bool formation = job.scenario.mode == tractor_coop::ScenarioOptions::Mode::Formation;
+    const std::vector<std::string> ids = formation ? std::vector<std::string>{"rt1", "rt2"} : std::vector<std::string>{"rt1"};
+    tractor_coop::RunRecorder recorder(tractor_coop::RunRecorderOptions::fromScenario(job.scenario, job.plan));
+    std::map<std::string, TractorInputs> in;
+    int coop_step = 0;
+
+    std::vector<ros::Subscriber> subs;
+    for (const std::string& id : ids) {
+      TractorInputs* t = &in[id];
+      subs.push_back(nh.subscribe<tractor_coop_msgs::TractorState>(
+          id + "/state", 20, [t](const tractor_coop_msgs::TractorState::ConstPtr& m) {
+            t->state = *m;
+            t->have_state = true;
+          }));
+      subs.push_back(nh.subscribe<geometry_msgs::PoseStamped>(
+          id + "/ground_truth/pose", 20, [t](const geometry_msgs::PoseStamped::ConstPtr& m) {
+            t->truth = {m->pose.position.x, m->pose.position.y, tractor_coop_ros::yawOf(m->pose.orientation)};
+            t->have_truth = true;
+          }));
+      // A skip (T_F 7 -> 8) is acted on by the navigator only in T_F 7: count those rising edges.
+      subs.push_back(nh.subscribe<tractor_coop_msgs::CoopCommand>(
+          id + "/coop/command", 20, [t](const tractor_coop_msgs::CoopCommand::ConstPtr& m) {
+            if (m->skip_turn_step && !t->last_skip && t->have_state && t->state.turn_state == 7) ++t->skips;
+            t->last_skip = m->skip_turn_step;
+          }));
+    }
+    if (formation)
+      subs.push_back(nh.subscribe<tractor_coop_msgs::SafetyStatus>(
+          "safety_status", 20, [&coop_step](const tractor_coop_msgs::SafetyStatus::ConstPtr& m) {
+            coop_step = m->coop_step;
+          }));
+
+    // The link needs about a second of wall time to become healthy; meanwhile the tractors are held,
+    // which at 50x would be a minute of sim time the batch simulator does not have. So the recorder
+    // does not acknowledge the first tick until both ends report a healthy link.
+    std::map<std::string, std::string> link_state;
+    if (o.wait_for_link)
+      for (const std::string& id : ids)
+        subs.push_back(nh.subscribe<std_msgs::String>(id + "/link_state", 5, [&link_state, id](const std_msgs::String::ConstPtr& m) {
+          link_state[id] = m->data;
+        }));
+    bool gate_open = !o.wait_for_link;
+    bool have_pending = false;
+    ros::Time pending;
+    const auto linkHealthy = [&]() {
+      for (const std::string& id : ids)
+        if (link_state[id] != "healthy") return false;
+      return true;
+    };
+
+    tractor_coop_ros::SimAcknowledger ack(nh, o.sample_period);
+    bool started = false, finished = false, any_sample = false;
+    ros::Time t0;
+    ros::WallTime wall_t0;
+    std::string failure;
+
+    const auto writeOutputs = [&](const std::string& why) {
+      const tractor_coop::RunMetrics m = recorder.metrics(why);
+      std::ofstream csv(o.out_dir + "/timeseries.csv");
+      tractor_coop::writeTimeSeriesCsv(csv, recorder.series(), formation ? 2 : 1);
+      csv.close();
+      // metrics.json last, via a rename: its appearance means the run's files are complete.
+      const std::string json_tmp = o.out_dir + "/metrics.json.tmp";
+      std::ofstream json(json_tmp);
+      tractor_coop::writeMetricsJson(json, m);
+      json.close();
+      // How fast the graph ran: sim time over wall time since recording began.
+      const double wall = started ? (ros::WallTime::now() - wall_t0).toSec() : 0.0;
+      std::ofstream info(o.out_dir + "/run_info.json");
+      info << "{\"sim_time\": " << tractor_coop::formatValue(recorder.lastTime())
+           << ", \"wall_time\": " << tractor_coop::formatValue(wall) << ", \"real_time_factor\": "
+           << (wall > 0.0 ? tractor_coop::formatValue(recorder.lastTime() / wall) : std::string("null"))
+           << ", \"sample_period\": " << tractor_coop::formatValue(o.sample_period) << "}\n";
+      info.close();
+      if (!json || !csv || !info) throw std::runtime_error("writing metrics into " + o.out_dir + " failed");
+      std::filesystem::rename(json_tmp, o.out_dir + "/metrics.json");
+    };
+
+    const auto writeProgress = [&](bool final_line) {
+      if (o.progress_file.empty()) return;
+      const double sim_t = recorder.lastTime();
+      const double wall = started ? (ros::WallTime::now() - wall_t0).toSec() : 0.0;
+      const double speedup = wall > 0.0 ? sim_t / wall : 0.0;
+      double remaining = std::nan("");
+      if (o.expected_total_time > 0.0) {
+        remaining = std::max(0.0, o.expected_total_time - sim_t);
+      } else if (recorder.passesDone() > 0) {
+        remaining = sim_t * (static_cast<double>(recorder.passesTotal()) / recorder.passesDone() - 1.0);
+      }
+      std::string eta = "ETA --";
+      if (final_line) {
+        eta = finished ? "done" : "FAILED";
+      } else if (std::isfinite(remaining) && speedup > 0.0) {
+        eta = "ETA " + fmt("%.0f s", remaining / speedup);
+      }
+      std::ostringstream line;
+      line << o.run_name << ": passes " << recorder.passesDone() << "/" << recorder.passesTotal() << ", sim "
+           << fmt("%.0f s", sim_t) << " (" << fmt("%.1f", sim_t / 60.0) << " min), speed-up " << fmt("%.1fx", speedup)
+           << ", " << eta;
+      const std::string tmp = o.progress_file + ".tmp";
+      std::ofstream(tmp) << line.str() << "\n";
+      std::rename(tmp.c_str(), o.progress_file.c_str());  // readers never see half a line
+    };
+
+    const auto finish = [&](const std::string& why) {
+      finished = why.empty();
+      writeOutputs(why);
+      writeProgress(true);
+      if (why.empty()) {
+        const tractor_coop::RunMetrics m = recorder.metrics();
+        ROS_INFO("metrics_recorder: job done after %.1f s of sim time (%.1f s wall); %s", m.total_time,
+                 (ros::WallTime::now() - wall_t0).toSec(), o.out_dir.c_str());
+      } else {
+        ROS_FATAL("metrics_recorder: run FAILED: %s (metrics so far in %s)", why.c_str(), o.out_dir.c_str());
+        failure = why;
+      }
+      ros::shutdown();
+    };
+
+    ros::Timer timer = nh.createTimer(ros::Duration(o.sample_period), [&](const ros::TimerEvent& ev) {
+      const ros::Time now = ev.current_expected;
+      if (finished || !failure.empty()) return;
+      if (!gate_open) {  // acknowledged by the wall timer below once the link is up
+        pending = now;
+        have_pending = true;
+        return;
+      }
+      bool ready = true;
+      for (const std::string& id : ids) ready = ready && in[id].have_state && in[id].have_truth;
+      if (!ready) {
+        ack.done(now);
+        return;
+      }
+      if (!started) {
+        started = true;
+        t0 = now;
+        wall_t0 = ros::WallTime::now();
+        ROS_INFO("metrics_recorder: every tractor reports; recording from sim time %.2f s", now.toSec());
+      }
+      tractor_coop::RecorderSample s;
+      s.t = (now - t0).toSec();
+      for (std::size_t i = 0; i < ids.size(); ++i) {
+        const TractorInputs& t = in[ids[i]];
+        tractor_coop::RecorderTractorSample& x = s.tractors[i];
+        x.pose = t.truth;
+        x.speed = t.state.speed;
+        x.turn_state = t.state.turn_state;
+        x.pass_index = t.state.pass_index;
+        x.segment = t.state.segment_index < 0 ? 0 : static_cast<std::size_t>(t.state.segment_index);
+        x.route_done = t.state.route_done;
+        x.held = t.state.stopped && !t.state.route_done;
+        x.lateral_error = t.state.lateral_error;
+        x.skipped_turn_steps = t.skips;
+      }
+      s.coop_step = coop_step;
+      // Timer events come at strictly increasing sim times; a repeated one would be an error.
+      if (!any_sample || s.t > recorder.lastTime()) {
+        recorder.add(s);
+        any_sample = true;
+      }
+      if (recorder.allDone()) {
+        finish("");
+        return;
+      }
+      if (s.t >= o.time_limit) {
+        finish("time limit " + tractor_coop::formatValue(o.time_limit) + " s reached");
+        return;
+      }
+      if (s.t - recorder.lastMotionTime() >= o.stall_timeout) {
+        std::string reasons;
+        for (const std::string& id : ids)
+          if (!in[id].state.status.empty()) reasons += " " + id + ": " + in[id].state.status + ";";
+        finish("stalled: no tractor moved for " + tractor_coop::formatValue(o.stall_timeout) + " s of sim time;" + reasons);
+        return;
+      }
+      ack.done(now);
+    });
+
+    ros::WallTimer gate = nh.createWallTimer(ros::WallDuration(0.05), [&](const ros::WallTimerEvent&) {
+      if (gate_open || !linkHealthy()) return;
+      gate_open = true;
+      ROS_INFO("metrics_recorder: link healthy at both ends: the clock may run");
+      if (have_pending) ack.done(pending);
+    });
+
+    ros::WallTimer progress = nh.createWallTimer(ros::WallDuration(o.progress_period), [&](const ros::WallTimerEvent&) {
+      if (!finished && failure.empty()) writeProgress(false);
+    });
+
+    ROS_INFO("metrics_recorder: %s (%s), %d passes, sampling every %.3f s, out %s", job.scenario.name.c_str(),
+             formation ? "formation" : "single", recorder.passesTotal(), o.sample_period, o.out_dir.c_str());
+    ros::spin();
+    if (!failure.empty()) throw std::runtime_error("run failed: " + failure);
+  });
+}

@@ -1,0 +1,106 @@
+<launch>
+  <!-- The paper's two-tractor field job with every real node, on one host and one roscore but each
+       tractor in its namespace as if on its own computer: per tractor the stub ECU on its loopback
+       CAN bus, the navigator and robot_state_publisher (include/sim_tractor.launch); on RT1 the link
+       client, on RT2 the cooperation server, talking over the authenticated LCM link only. The
+       lock-step sim clock never runs ahead of the ECUs, navigators, server and recorder; the metrics
+       recorder ends the launch when both routes are done (or fails it on the time limit / a stall).
+       scripts/run uses this; docs/main_job.md explains arguments and mechanism. -->
+  <arg name="scenario" default="$(dirname)/../config/scenarios/adjacent_rectangle.yaml"/>
+  <arg name="safety_model" default=""/>  <!-- circle | rectangle; "" = the scenario's -->
+  <arg name="pass_order" default=""/>    <!-- adjacent | skipN; "" = the scenario's -->
+  <arg name="spacing" default=""/>       <!-- m, formation set spacing; "" = the scenario's -->
+  <arg name="out" default="/tmp/tractor_coop_run/pair"/>  <!-- metrics, time series, bag, CAN and LCM logs -->
+  <arg name="rate" default="0"/>         <!-- real-time factor cap; 0 = as fast as the nodes keep up -->
+  <arg name="step" default="0.05"/>      <!-- s of sim time per clock tick -->
+  <arg name="run_id" default="pair"/>    <!-- unique per concurrent run: CAN bus names -->
+  <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>  <!-- unique port per concurrent run -->
+  <arg name="key_file" default="$(arg out)/pair.key"/>  <!-- made on first use when missing -->
+  <arg name="seed" default="1"/>         <!-- rt1's GNSS seed; rt2 uses seed + 1 like the batch simulator -->
+  <arg name="rviz" default="false"/>     <!-- false = headless -->
+  <arg name="record_bag" default="true"/>
+  <arg name="record_lcm" default="true"/>
+  <arg name="progress_file" default="$(arg out)/progress.txt"/>
+  <arg name="expected_total_time" default="0"/>
+  <arg name="time_limit" default="7200"/>
+  <arg name="recorder_required" default="true"/>  <!-- false in rostests: the test node ends the run -->
+  <arg name="prefix" default="$(dirname)/../scripts/lib/sim_node_prefix.sh"/>
+
+  <param name="/use_sim_time" value="true"/>
+  <!-- The run's scenario: the file with the overrides above (written while this file is parsed). -->
+  <param name="/sim/scenario_file"
+         command="/usr/bin/python3 $(dirname)/../scripts/lib/sim_scenario.py $(arg scenario) $(arg out)/scenario.yaml --safety-model '$(arg safety_model)' --pass-order '$(arg pass_order)' --spacing '$(arg spacing)'"/>
+
+  <node name="sim_clock" pkg="tractor_coop_sim" type="sim_clock" required="true"
+        launch-prefix="$(arg prefix) wait-participants /sim_clock/participants --">
+    <param name="step" value="$(arg step)"/>
+    <param name="rate" value="$(arg rate)"/>
+    <param name="startup_timeout" value="60"/>
+    <param name="silence_timeout" value="5"/>
+    <rosparam param="participants">[/rt1/ecu_stub, /rt1/navigator, /rt2/ecu_stub, /rt2/navigator, /rt2/tractor_coop_server, /metrics_recorder]</rosparam>
+  </node>
+
+  <include file="$(dirname)/include/sim_tractor.launch">
+    <arg name="id" value="rt1"/>
+    <arg name="scenario" value="$(arg out)/scenario.yaml"/>
+    <arg name="run_id" value="$(arg run_id)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="candump_log" value="$(arg out)/candump_rt1.log"/>
+  </include>
+  <include file="$(dirname)/include/sim_tractor.launch">
+    <arg name="id" value="rt2"/>
+    <arg name="scenario" value="$(arg out)/scenario.yaml"/>
+    <arg name="run_id" value="$(arg run_id)"/>
+    <arg name="seed" value="$(eval int(arg('seed')) + 1)"/>
+    <arg name="candump_log" value="$(arg out)/candump_rt2.log"/>
+  </include>
+
+  <!-- RT1's computer: the link client (RT1 state out, the server's commands in). -->
+  <group ns="rt1">
+    <node name="link_client" pkg="tractor_coop_link" type="link_client" required="true"
+          launch-prefix="$(arg prefix) key $(arg key_file) --">
+      <param name="self_id" value="rt1"/>
+      <param name="peer_id" value="rt2"/>
+      <param name="lcm_url" value="$(arg lcm_url)"/>
+      <param name="key_file" value="$(arg key_file)"/>
+    </node>
+  </group>
+  <!-- RT2's computer: the cooperation server. Its rt2/* and rt1/* names are remapped into RT2's
+       namespace: RT1 is reached over the link only (rt1_command is the server's record of what it sent). -->
+  <group ns="rt2">
+    <node name="tractor_coop_server" pkg="tractor_coop_server" type="tractor_coop_server" required="true"
+          launch-prefix="$(arg prefix) key $(arg key_file) --">
+      <param name="scenario_file" value="$(arg out)/scenario.yaml"/>
+      <param name="self_id" value="rt2"/>
+      <param name="peer_id" value="rt1"/>
+      <param name="lcm_url" value="$(arg lcm_url)"/>
+      <param name="key_file" value="$(arg key_file)"/>
+      <remap from="rt2/state" to="state"/>
+      <remap from="rt2/coop/command" to="coop/command"/>
+      <remap from="rt1/state" to="peer/state"/>
+      <remap from="rt1/coop/command" to="rt1_command"/>
+    </node>
+  </group>
+
+  <!-- The observer (not part of either tractor): metrics, markers, bag, LCM log. -->
+  <node name="metrics_recorder" pkg="tractor_coop_sim" type="metrics_recorder" required="$(arg recorder_required)" output="screen">
+    <param name="scenario_file" value="$(arg out)/scenario.yaml"/>
+    <param name="out_dir" value="$(arg out)"/>
+    <param name="progress_file" value="$(arg progress_file)"/>
+    <param name="expected_total_time" value="$(arg expected_total_time)"/>
+    <param name="time_limit" value="$(arg time_limit)"/>
+    <param name="run_name" value="pair"/>
+    <param name="wait_for_link" value="true"/>
+    <remap from="safety_status" to="rt2/safety_status"/>
+  </node>
+  <node name="coop_markers" pkg="tractor_coop_viz" type="coop_markers">
+    <param name="scenario" value="$(arg out)/scenario.yaml"/>
+    <remap from="safety_status" to="rt2/safety_status"/>
+  </node>
+  <node if="$(arg record_bag)" name="rosbag_record" pkg="rosbag" type="record"
+        args="-O $(arg out)/run.bag /clock /tf /tf_static /rt1/state /rt2/state /rt1/coop/command /rt2/coop/command /rt2/rt1_command /rt2/safety_status /rt1/ground_truth/pose /rt2/ground_truth/pose /markers /rt1/planned_path /rt2/planned_path"/>
+  <!-- lcm-logger on the link's URL (the prefix runs it in place of the named helper executable). -->
+  <node if="$(arg record_lcm)" name="lcm_logger" pkg="tractor_coop_sim" type="tractor_coop_job"
+        launch-prefix="$(arg prefix) lcm-log $(arg lcm_url) $(arg out)/link.lcmlog --"/>
+  <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz" args="-d $(dirname)/../config/rviz/coop.rviz"/>
+</launch>

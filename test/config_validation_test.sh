@@ -16,7 +16,7 @@ export PATH=/usr/sbin:/usr/bin:/sbin:/bin:$PATH
 
 if ! rospack find tractor_coop_gnss > /dev/null 2>&1; then
   for ws in "${TCOOP_WS:-}" "$REPO/catkin_ws"; do
-    [ -n "$ws" ] && [ -f "$ws/devel/setup.bash" ] && { source "$ws/devel/setup.bash"; break; }
+    [ -n "$ws" ] && [ -f "$ws/devel/setup.bash" ] && { set +u; source "$ws/devel/setup.bash"; set -u; break; }
   done
 fi
 
@@ -38,6 +38,7 @@ out_file, repo = sys.argv[1], sys.argv[2]
 cases = []  # (name, failure or None)
 tmp = tempfile.mkdtemp(prefix="tcoop_cfgval.")
 procs = []
+CAN_NAME = "CAN_NAME:"  # prefix: the output must name the CAN interface (parameter or driver wording) and the value
 
 
 def find(pkg, exe):
@@ -143,9 +144,14 @@ with open(bad_order, "w") as f:
 good = {"tractor_id": "rt1", "scenario_file": scenario, "can_driver": "loopback", "can_interface": bus}
 # (name, parameter overrides (None deletes), text the output must contain)
 bad_runs = [
-    ("wrong_can_interface_name", {"can_interface": "can0/../etc"}, "can_interface"),
-    ("empty_can_interface", {"can_interface": ""}, "can_interface"),
-    ("socketcan_interface_missing", {"can_driver": "socketcan", "can_interface": "nosuchcan7"}, "nosuchcan7"),
+    # The CAN driver reports a bad interface as "SocketCAN interface = '<name>'" / "loopback CAN bus
+    # name = '<name>'" (it does not know the ROS parameter): CAN_NAME accepts those with the value.
+    ("wrong_can_interface_name", {"can_driver": "socketcan", "can_interface": "can0/../etc"}, CAN_NAME + "can0/../etc"),
+    ("can_interface_name_too_long", {"can_driver": "socketcan", "can_interface": "can_interface_17c"},
+     CAN_NAME + "can_interface_17c"),
+    ("socketcan_interface_missing", {"can_driver": "socketcan", "can_interface": "nosuchcan7"}, CAN_NAME + "nosuchcan7"),
+    ("loopback_bus_name_invalid", {"can_interface": "can0/../etc"}, CAN_NAME + "can0/../etc"),
+    ("empty_can_interface", {"can_interface": ""}, CAN_NAME + "''"),
     ("unknown_can_driver", {"can_driver": "usb"}, "can_driver"),
     ("missing_can_interface", {"can_interface": None}, "can_interface"),
     ("missing_scenario_file_param", {"scenario_file": None}, "scenario_file"),
@@ -159,8 +165,17 @@ bad_runs = [
 ]
 
 
-def navigator_args(params):
-    args = [navigator, "__name:=navigator"]
+def names(text, expected):
+    if expected.startswith(CAN_NAME):
+        value = expected[len(CAN_NAME):]
+        return value in text and any(w in text for w in ("can_interface", "CAN interface", "CAN bus name"))
+    return expected in text
+
+
+def navigator_args(params, node_name):
+    # A node name of its own per run: private parameters set with _name:=value stay on the
+    # parameter server after the node exits and would leak into the next run.
+    args = [navigator, "__name:=" + node_name]
     for k, v in params.items():
         if v is None:
             continue
@@ -176,7 +191,7 @@ for name, override, expected in bad_runs:
     drain()
     before = len(frames)
     try:
-        p = subprocess.run(navigator_args(params), env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+        p = subprocess.run(navigator_args(params, "nav_" + name), env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                            text=True, timeout=60)
         rc, text = p.returncode, p.stdout
     except subprocess.TimeoutExpired as e:
@@ -190,7 +205,7 @@ for name, override, expected in bad_runs:
         failure = "navigator did not exit within 60 s"
     elif rc == 0:
         failure = "navigator exited 0"
-    elif expected not in text:
+    elif not names(text, expected):
         failure = "output does not name %s: %s" % (expected, text.strip()[-600:])
     elif sent:
         failure = "%d CAN frames on the bus before the exit: %s" % (sent, frames[before:before + 3])
@@ -199,7 +214,7 @@ for name, override, expected in bad_runs:
     print("   " + (text.strip().splitlines() or [""])[-1][:300])
 
 # Control: good parameters put command frames on the bus the listener watches.
-control = subprocess.Popen(navigator_args(good), env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+control = subprocess.Popen(navigator_args(good, "nav_control"), env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                            start_new_session=True)
 procs.append(control)
 drain()

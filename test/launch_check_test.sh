@@ -15,7 +15,7 @@ export PATH=/usr/sbin:/usr/bin:/sbin:/bin:$PATH
 # ROS environment: inherited from scripts/test, else $TCOOP_WS's or the repo's devel space.
 if ! rospack find tractor_coop_gnss > /dev/null 2>&1; then
   for ws in "${TCOOP_WS:-}" "$REPO/catkin_ws"; do
-    [ -n "$ws" ] && [ -f "$ws/devel/setup.bash" ] && { source "$ws/devel/setup.bash"; break; }
+    [ -n "$ws" ] && [ -f "$ws/devel/setup.bash" ] && { set +u; source "$ws/devel/setup.bash"; set -u; break; }
   done
 fi
 

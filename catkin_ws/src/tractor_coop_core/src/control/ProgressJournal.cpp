@@ -4,7 +4,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <limits>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -94,6 +96,46 @@ std::uint64_t routeFingerprint(const TractorRoute& route) {
     }
   }
   return h;
+}
+
+TractorRoute remainingRoute(const TractorRoute& route, std::size_t segment_index, double arc_length,
+                            const std::string& name) {
+  if (segment_index >= route.segments.size())
+    failInput(name + ".segment_index", std::to_string(segment_index),
+              "is beyond the route of " + route.tractor_id + " (" + std::to_string(route.segments.size()) + " segments)");
+  requireFinite(name + ".arc_length", arc_length);
+  TractorRoute rest;
+  rest.tractor_id = route.tractor_id;
+  rest.segments.assign(route.segments.begin() + static_cast<std::ptrdiff_t>(segment_index), route.segments.end());
+  auto& points = rest.segments.front().points;
+  std::size_t keep = 0;  // last point with s <= arc_length: the piece the tractor is on
+  while (keep + 1 < points.size() && points[keep + 1].s <= arc_length) ++keep;
+  // A single point is no polyline: keep the piece to the segment's last point at least.
+  if (keep + 1 >= points.size() && points.size() >= 2) keep = points.size() - 2;
+  points.erase(points.begin(), points.begin() + static_cast<std::ptrdiff_t>(keep));
+  return rest;
+}
+
+double progressAlong(const Segment& segment, std::size_t first, std::size_t last, const Eigen::Vector2d& position) {
+  const auto& pts = segment.points;
+  if (pts.empty()) return 0.0;
+  last = std::min(last, pts.size() - 1);
+  first = std::min(first, last);
+  double best_d2 = std::numeric_limits<double>::infinity();
+  double best_s = pts[first].s;
+  for (std::size_t i = first; i < last; ++i) {
+    const Eigen::Vector2d a(pts[i].x, pts[i].y);
+    const Eigen::Vector2d b(pts[i + 1].x, pts[i + 1].y);
+    const Eigen::Vector2d ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((position - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const double d2 = (a + t * ab - position).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best_s = pts[i].s + t * (pts[i + 1].s - pts[i].s);
+    }
+  }
+  return first == last ? pts[first].s : best_s;
 }
 
 ProgressJournal::ProgressJournal(std::string path) : path_(std::move(path)) {

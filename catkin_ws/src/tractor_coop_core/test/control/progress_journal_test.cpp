@@ -228,3 +228,69 @@ TEST_F(ProgressJournalTest, SurvivesSigkillOfTheWriter) {
 
 }  // namespace
 }  // namespace tractor_coop
+
+namespace tractor_coop {
+namespace {
+
+TractorRoute passTurnPass() {
+  TractorRoute route;
+  route.tractor_id = "rt1";
+  for (int k = 0; k < 3; ++k) {
+    Segment seg;
+    seg.kind = k == 1 ? Segment::Kind::Turn : Segment::Kind::Pass;
+    seg.swath = k == 2 ? 1 : 0;
+    seg.next_swath = k == 1 ? 1 : -1;
+    for (int i = 0; i <= 20; ++i) {
+      TrajectoryPoint p;
+      p.x = 0.5 * i;
+      p.y = 2.2 * k;
+      p.s = 0.5 * i;
+      seg.points.push_back(p);
+    }
+    route.segments.push_back(seg);
+  }
+  return route;
+}
+
+TEST(RemainingRoute, StartsAtTheJournaledSegmentAndPiece) {
+  const TractorRoute route = passTurnPass();
+  const TractorRoute rest = remainingRoute(route, 1, 3.2, "journal");
+  ASSERT_EQ(rest.segments.size(), 2u);
+  EXPECT_EQ(rest.tractor_id, "rt1");
+  EXPECT_EQ(rest.segments[0].kind, Segment::Kind::Turn);
+  // The piece [3.0, 3.5] holding s = 3.2 is kept; s values are those of the full route.
+  EXPECT_DOUBLE_EQ(rest.segments[0].points.front().s, 3.0);
+  EXPECT_EQ(rest.segments[0].points.size(), 15u);
+  EXPECT_DOUBLE_EQ(rest.segments[0].length(), route.segments[1].length());
+  EXPECT_EQ(rest.segments[1].points.size(), route.segments[2].points.size());
+  // At a point exactly: that point starts the rest; at or past the end: the last piece stays.
+  EXPECT_DOUBLE_EQ(remainingRoute(route, 0, 3.0, "j").segments[0].points.front().s, 3.0);
+  EXPECT_EQ(remainingRoute(route, 2, 99.0, "j").segments[0].points.size(), 2u);
+  EXPECT_EQ(remainingRoute(route, 0, 0.0, "j").segments[0].points.size(), 21u);
+}
+
+TEST(RemainingRoute, RejectsPositionsOutsideTheRoute) {
+  const TractorRoute route = passTurnPass();
+  try {
+    remainingRoute(route, 3, 0.0, "progress journal f");
+    FAIL() << "segment 3 of 3 accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("progress journal f.segment_index"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(remainingRoute(route, 0, std::nan(""), "j"), InvalidInput);
+}
+
+TEST(ProgressAlong, ProjectsOntoTheLegOnly) {
+  Segment seg;
+  // Forward along x to 5 m, then back over the same track (a reversing leg) from index 11 on.
+  for (int i = 0; i <= 10; ++i) seg.points.push_back({0.5 * i, 0.0, 0.0, 0.0, 0.5 * i});
+  for (int i = 1; i <= 10; ++i) seg.points.push_back({5.0 - 0.5 * i, 0.0, 0.0, 0.0, 5.0 + 0.5 * i});
+  EXPECT_NEAR(progressAlong(seg, 0, 10, {1.3, 0.4}), 1.3, 1e-12);
+  EXPECT_NEAR(progressAlong(seg, 10, 20, {1.3, 0.4}), 8.7, 1e-12);  // the same place on the way back
+  EXPECT_NEAR(progressAlong(seg, 0, 10, {-3.0, 0.0}), 0.0, 1e-12);  // clamped to the leg
+  EXPECT_NEAR(progressAlong(seg, 0, 10, {9.0, 0.0}), 5.0, 1e-12);
+  EXPECT_NEAR(progressAlong(seg, 4, 4, {9.0, 0.0}), 2.0, 1e-12);    // a one-point leg
+}
+
+}  // namespace
+}  // namespace tractor_coop

@@ -4,6 +4,8 @@
 #include <optional>
 #include <string>
 
+#include <Eigen/Core>
+
 #include "tractor_coop_core/planning/Trajectory.hpp"
 
 namespace tractor_coop {
@@ -24,6 +26,18 @@ struct ProgressRecord {
 /// A 64-bit FNV-1a hash of the route's id, segment kinds, swaths and point coordinates: a journal
 /// written for one plan is never resumed on another (a changed field, spacing or order).
 std::uint64_t routeFingerprint(const TractorRoute& route);
+
+/// The part of `route` still to drive from a journaled position: segments from `segment_index` on,
+/// the first one starting at its last point with s <= arc_length (so the piece the tractor is on
+/// stays). Points keep their s; only segment indices shift (by segment_index). InvalidInput naming
+/// `name` for a segment index beyond the route or a non-finite arc length.
+TractorRoute remainingRoute(const TractorRoute& route, std::size_t segment_index, double arc_length,
+                            const std::string& name);
+
+/// Arc length (Segment point s) of `position` projected onto the polyline of points [first, last]
+/// of `segment`, clamped to that range: the progress to journal. Restricted to one leg because a
+/// reversing turn drives over its own track again.
+double progressAlong(const Segment& segment, std::size_t first, std::size_t last, const Eigen::Vector2d& position);
 
 /// Durable progress journal of one tractor: a single small text file replaced atomically on each
 /// record (write a temp file, fsync it, rename it over the journal, fsync the directory), so after

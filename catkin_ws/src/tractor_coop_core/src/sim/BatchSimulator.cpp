@@ -64,6 +64,33 @@ TractorRoute withParkOut(TractorRoute route, double length) {
   return route;
 }
 
+// Distance the tractor drives in direction `dir` from the projection (segment `seg`, polyline piece
+// starting at point `index`, arc length `s`) before the plan stops it: the next point driven the
+// other way (a cusp) or the route end. Walks on into the following segments (a turn continues a pass
+// without stopping).
+double distanceToPlannedStop(const TractorRoute& route, std::size_t seg, std::size_t index, double s, Direction dir) {
+  if (seg >= route.segments.size()) return 0.0;
+  const std::vector<TrajectoryPoint>* pts = &route.segments[seg].points;
+  if (index >= pts->size()) return 0.0;
+  double d = (*pts)[index].s - s;  // back to the piece start, so adding whole pieces below works
+  const TrajectoryPoint* prev = &(*pts)[index];
+  std::size_t j = index + 1;
+  for (;;) {
+    if (j >= pts->size()) {
+      if (++seg >= route.segments.size()) break;
+      pts = &route.segments[seg].points;
+      j = 0;
+      continue;
+    }
+    const TrajectoryPoint& p = (*pts)[j];
+    if (p.direction != dir) break;
+    d += j == 0 ? std::hypot(p.x - prev->x, p.y - prev->y) : p.s - prev->s;
+    prev = &p;
+    ++j;
+  }
+  return std::max(d, 0.0);
+}
+
 // One simulated tractor: plant, sensor, follower and the running figures.
 struct SimTractor {
   SimTractor(const TractorConfig& cfg, const TractorRoute& r, const Pose2& start, std::uint64_t seed,
@@ -73,7 +100,8 @@ struct SimTractor {
         sensor(cfg.gnss, seed),
         follower(route, cfg.vehicle, cfg.tracker),
         passes(passTable(r)),
-        footprint(cfg.footprint) {
+        footprint(cfg.footprint),
+        plant_max_speed(cfg.vehicle.robot_max_speed) {
     metrics.id = cfg.id;
     estimate = start;
   }
@@ -86,6 +114,8 @@ struct SimTractor {
   TractorFootprint footprint;
   Pose2 estimate;
   TractorMetrics metrics;
+  CooperationCommand command;  // the last one applied (its speed setpoint and limit)
+  double plant_max_speed;
 
   // Running figures.
   bool done = false;
@@ -103,6 +133,25 @@ struct SimTractor {
     TractorObservation o;
     o.pose = estimate;
     o.speed = plant.speed();
+    // What the zone prediction needs (docs/cooperation.md, "What callers must fill"): the speed the
+    // navigator drives now unless held (it leads the observed one by the dead time, and says where
+    // a held tractor goes once let go), where its plan stops it anyway, and the steered curvature.
+    o.curvature = plant.curvature();
+    if (follower.done()) {
+      o.intended_speed = 0.0;
+      o.stop_distance = 0.0;
+    } else {
+      const PathProjection& cp = follower.commandedProjection();
+      double v = cp.speed_ref;
+      if (follower.turnState() == kWorking && command.speed_setpoint) v = *command.speed_setpoint;
+      v = std::min({v, command.speed_limit, plant_max_speed});
+      const Direction dir = follower.direction();
+      o.intended_speed = dir == Direction::Reverse ? -v : v;
+      // The commanded projection is of the pose the navigator predicts dead_time ahead: add the
+      // way from the tractor to it (over-estimates at a cusp, which only lengthens the prediction).
+      o.stop_distance = distanceToPlannedStop(route, follower.segmentIndex(), cp.index, cp.s, dir) +
+                        (follower.predictedPose().position() - estimate.position()).norm();
+    }
     // The vehicle view (where the tractor is, dead_time behind the commands): the cooperation
     // must not release RT2 because RT1's navigator has switched to T_F 4 while the tractor
     // itself is still reversing (docs/simulator.md).
@@ -116,6 +165,7 @@ struct SimTractor {
   }
 
   void apply(const CooperationCommand& c) {
+    command = c;
     if (c.stop) {
       follower.stop();
     } else {

@@ -8,9 +8,11 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include "tractor_coop_can/LoopbackCanBus.hpp"
 #include "tractor_coop_can/SocketCanDriver.hpp"
+#include "tractor_coop_core/control/ProgressJournal.hpp"
 #include "tractor_coop_msgs/CoopCommand.h"
 #include "tractor_coop_msgs/TractorState.h"
 #include "tractor_coop_nav/Navigator.hpp"
@@ -68,9 +70,37 @@ int main(int argc, char** argv) {
     o.base_frame = optionalParam<std::string>(pnh, "base_frame", o.nav.tractor_id + "/base_link");
     o.nav.validate();
 
+    // Durable progress (~journal_file, optional): a navigator killed and respawned resumes on the
+    // journaled segment and arc length instead of starting the job again. Checked (loaded and
+    // written once) before the bus is opened.
+    const std::string journal_file = optionalParam<std::string>(pnh, "journal_file", "");
+    std::optional<tractor_coop::ProgressJournal> journal;
+    tractor_coop::ProgressRecord progress;
+    progress.tractor_id = o.nav.tractor_id;
+    progress.route_fingerprint = tractor_coop::routeFingerprint(route);
+    if (!journal_file.empty()) {
+      try {
+        journal.emplace(journal_file);
+        if (const auto r = journal->loadFor(progress.tractor_id, progress.route_fingerprint)) progress = *r;
+        ++progress.sequence;
+        journal->record(progress);
+      } catch (const tractor_coop::InvalidInput& e) {
+        tractor_coop::failInput(pnh.resolveName("journal_file"), journal_file, e.what());
+      }
+    }
+    const std::size_t offset = progress.segment_index;  // segments of `route` before the driven part
+    const tractor_coop::TractorRoute driven =
+        journal ? tractor_coop::remainingRoute(route, progress.segment_index, progress.arc_length,
+                                               pnh.resolveName("journal_file"))
+                : route;
+    if (offset > 0 || progress.arc_length > 0.0)
+      ROS_WARN("navigator %s: resuming from %s at segment %zu, s = %.2f m", o.nav.tractor_id.c_str(),
+               journal_file.c_str(), offset, progress.arc_length);
+
     auto bus = makeDriver(o, pnh);
     bus->open();  // a missing interface is an error naming it, before any command
-    tractor_coop_nav::Navigator navigator(o.nav, route, tractor.vehicle, tractor.tracker, *bus);
+    tractor_coop_nav::Navigator navigator(o.nav, driven, tractor.vehicle, tractor.tracker, *bus);
+    bool have_pose = false;  // progress is journaled from real poses only
 
     ros::Publisher state_pub = nh.advertise<tractor_coop_msgs::TractorState>("state", 10);
     ros::Publisher plan_pub = nh.advertise<nav_msgs::Path>("plan", 1, true);
@@ -82,6 +112,7 @@ int main(int argc, char** argv) {
         "gnss/pose", 10, [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
           navigator.onPose({m->pose.position.x, m->pose.position.y, tractor_coop_ros::yawOf(m->pose.orientation)},
                            m->header.stamp.toSec());
+          have_pose = true;
         });
     ros::Subscriber coop_sub = nh.subscribe<tractor_coop_msgs::CoopCommand>(
         "coop/command", 10, [&](const tractor_coop_msgs::CoopCommand::ConstPtr& m) {
@@ -106,13 +137,16 @@ int main(int argc, char** argv) {
       msg.pose = tractor_coop_ros::toMessage(s.pose);
       msg.speed = s.speed;
       msg.curvature = s.curvature;
-      msg.segment_index = s.segment_index;
-      msg.pass_index = s.observation.pass_index;
-      msg.pass_start.x = s.observation.pass_start.x();
-      msg.pass_start.y = s.observation.pass_start.y();
-      msg.pass_end.x = s.observation.pass_end.x();
-      msg.pass_end.y = s.observation.pass_end.y();
-      msg.swath = s.swath;
+      // Indices and pass geometry of the whole route (the navigator drives its resumed part).
+      const std::size_t segment = static_cast<std::size_t>(s.segment_index) + offset;
+      const tractor_coop::TractorObservation pass = tractor_coop_nav::observationAt(route, segment);
+      msg.segment_index = static_cast<int>(segment);
+      msg.pass_index = pass.pass_index;
+      msg.pass_start.x = pass.pass_start.x();
+      msg.pass_start.y = pass.pass_start.y();
+      msg.pass_end.x = pass.pass_end.x();
+      msg.pass_end.y = pass.pass_end.y();
+      msg.swath = route.segments[segment].swath;
       msg.turn_state = static_cast<std::uint8_t>(s.turn_state);
       msg.d1 = s.d1;
       msg.lateral_error = s.lateral_error;
@@ -120,6 +154,25 @@ int main(int argc, char** argv) {
       msg.route_done = s.route_done;
       msg.status = s.status;
       state_pub.publish(msg);
+
+      if (journal && have_pose) {
+        // Where the tractor itself is (vehicle view), journaled every 0.5 m and on each new segment.
+        const tractor_coop::RouteFollower& f = navigator.follower();
+        const std::size_t vseg = f.vehicleSegmentIndex();
+        const double arc = tractor_coop::progressAlong(driven.segments[vseg], f.vehicleLegFirst(), f.vehicleLegLast(),
+                                                       s.pose.position());
+        const bool next_segment = vseg + offset > progress.segment_index;
+        if (next_segment || (vseg + offset == progress.segment_index && arc >= progress.arc_length + 0.5)) {
+          progress.segment_index = vseg + offset;
+          progress.arc_length = arc;
+          ++progress.sequence;
+          try {
+            journal->record(progress);
+          } catch (const tractor_coop::InvalidInput& e) {
+            ROS_ERROR_THROTTLE(5.0, "navigator %s: progress not journaled: %s", id.c_str(), e.what());
+          }
+        }
+      }
 
       geometry_msgs::TransformStamped t;
       t.header.stamp = now;

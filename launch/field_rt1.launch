@@ -15,6 +15,7 @@
   <arg name="imu_topic" default="/imu/data" doc="sensor_msgs/Imu with orientation (pose_source navsat)"/>
   <arg name="pose_topic" default="/gnss/pose" doc="geometry_msgs/PoseStamped of base_link in map (pose_source pose)"/>
   <arg name="respawn_navigator" default="true" doc="roslaunch restarts a navigator that dies"/>
+  <arg name="journal_file" default="/var/lib/tractor_coop/rt1.journal" doc="durable progress journal: a respawned navigator resumes there ('' = none; delete it to start the job again)"/>
 
   <group ns="rt1">
     <param name="robot_description" command="/usr/bin/python3 $(dirname)/../scripts/lib/make_urdf.py $(arg tractor_config)"/>
@@ -26,6 +27,7 @@
       <param name="scenario_file" value="$(arg scenario)"/>
       <param name="can_driver" value="$(arg can_driver)"/>
       <param name="can_interface" value="$(arg can_interface)"/>
+      <param name="journal_file" value="$(arg journal_file)"/>
       <remap if="$(eval pose_source == 'pose')" from="gnss/pose" to="$(arg pose_topic)"/>
     </node>
 

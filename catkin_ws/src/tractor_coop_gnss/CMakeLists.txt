@@ -44,6 +44,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(${PROJECT_NAME}_test ${PROJECT_NAME} gtest_main)
   target_compile_definitions(${PROJECT_NAME}_test PRIVATE TRACTOR_COOP_REPO_DIR="${TRACTOR_COOP_REPO_DIR}")
   target_compile_options(${PROJECT_NAME}_test PRIVATE -Wall -Wextra -Werror)
+  # The node with a played receiver and IMU (pose, degradation, recovery, diagnostics).
+  find_package(rostest REQUIRED)
+  add_rostest(test/gnss_input.test DEPENDENCIES gnss_input)
 
   # The repo's table-driven bad-configuration test (test/config_validation_test.cpp): a plain gtest
   # executable, not a catkin test; test/config_validation_test.sh runs it together with the

@@ -18,4 +18,7 @@
   <depend>tractor_coop_ros</depend>
   <test_depend>gtest</test_depend>
   <test_depend>tractor_coop_link</test_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>diagnostic_msgs</test_depend>
 </package>

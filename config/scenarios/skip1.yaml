@@ -10,5 +10,5 @@ planner: {order: skip, skip: 1, turn_speed_kmh: 1.9}
 baseline_planner: {order: adjacent, require_turns_inside: false}  # baseline = single.yaml: adjacent swaths; its first U-turn reaches 0.7 m beyond the side edge
 tractors: {rt1: tractors/rt1.yaml, rt2: tractors/rt2.yaml}
 formation: {set_spacing: 12.0}
-cooperation: {safety_model: rectangle, zone_limit_rectangle: 0.5, prediction_horizon: 4.5}  # s: 1.8 s dead time + 2.1 s braking from 3 km/h + margin
+cooperation: {safety_model: rectangle, zone_limit_rectangle: 0.5, prediction_horizon: 4.0}  # s: stop command to standstill = 1.8 s dead time + 2.1 s braking (0.83 m/s at 0.4 m/s^2), rounded up
 sim: {seed: 1}

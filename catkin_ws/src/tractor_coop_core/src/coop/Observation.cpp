@@ -14,6 +14,8 @@ void TractorObservation::validate(const std::string& name) const {
   if (!std::isnan(intended_speed)) requireFinite(name + ".intended_speed", intended_speed);
   requireFinite(name + ".curvature", curvature);
   if (!(stop_distance >= 0.0)) failInput(name + ".stop_distance", formatValue(stop_distance), "must be >= 0 (or inf)");
+  if (!(rollout_distance >= 0.0))
+    failInput(name + ".rollout_distance", formatValue(rollout_distance), "must be >= 0 (or inf)");
   if (pass_index < 0) failInput(name + ".pass_index", std::to_string(pass_index), "must be >= 0");
   if (turn_state < 0 || turn_state > 9) {
     failInput(name + ".turn_state", std::to_string(turn_state), "must be 0 (working) or a turn state 1..9");

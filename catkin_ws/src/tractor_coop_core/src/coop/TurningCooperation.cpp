@@ -18,9 +18,12 @@ void addReason(std::string& reasons, const std::string& reason) {
 }
 
 // Extrapolation along the current arc (curvature k) at a signed speed (negative: reversing), for at
-// most the distance the tractor drives before its plan stops it.
+// most the distance the tractor drives before its plan stops it: stop_distance in the intended
+// direction, rollout_distance (to the cusp it is still rolling to) against it.
 Pose2 extrapolate(const TractorObservation& o, double speed, double t) {
-  const double s = std::clamp(speed * t, -o.stop_distance, o.stop_distance);
+  const bool against_intended = !std::isnan(o.intended_speed) && speed * o.intended_speed < 0.0;
+  const double cap = against_intended && std::isfinite(o.rollout_distance) ? o.rollout_distance : o.stop_distance;
+  const double s = std::clamp(speed * t, -cap, cap);
   const double k = o.curvature;
   const double yaw = o.pose.yaw;
   if (std::abs(k * s) < 1e-9) return {o.pose.x + s * std::cos(yaw), o.pose.y + s * std::sin(yaw), yaw};

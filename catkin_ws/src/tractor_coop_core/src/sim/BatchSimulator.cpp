@@ -151,6 +151,8 @@ struct SimTractor {
       // way from the tractor to it (over-estimates at a cusp, which only lengthens the prediction).
       o.stop_distance = distanceToPlannedStop(route, follower.segmentIndex(), cp.index, cp.s, dir) +
                         (follower.predictedPose().position() - estimate.position()).norm();
+      // Navigator past a cusp the tractor still rolls to: what is left of the vehicle's leg.
+      if (follower.vehicleDirection() != dir) o.rollout_distance = distanceToLegEnd();
     }
     // The vehicle view (where the tractor is, dead_time behind the commands): the cooperation
     // must not release RT2 because RT1's navigator has switched to T_F 4 while the tractor
@@ -162,6 +164,23 @@ struct SimTractor {
     o.pass_start = p.start;
     o.pass_end = p.end;
     return o;
+  }
+
+  // Along the vehicle's leg from the point nearest to the estimate to the leg's last point (its
+  // cusp), plus the way to that nearest point: an upper bound within one point spacing.
+  double distanceToLegEnd() const {
+    const std::vector<TrajectoryPoint>& pts = route.segments[follower.vehicleSegmentIndex()].points;
+    const std::size_t last = std::min(follower.vehicleLegLast(), pts.size() - 1);
+    std::size_t nearest = std::min(follower.vehicleLegFirst(), last);
+    double best = kInf;
+    for (std::size_t i = nearest; i <= last; ++i) {
+      const double d = std::hypot(pts[i].x - estimate.x, pts[i].y - estimate.y);
+      if (d < best) {
+        best = d;
+        nearest = i;
+      }
+    }
+    return best + pts[last].s - pts[nearest].s;
   }
 
   void apply(const CooperationCommand& c) {

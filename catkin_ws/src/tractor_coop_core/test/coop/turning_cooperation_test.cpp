@@ -266,6 +266,38 @@ TEST_P(ByModel, PredictionStopsAtTheTractorsOwnStoppingPoint) {
   EXPECT_THROW(coop.step(0.1, rt1, rt2), InvalidInput);
 }
 
+TEST_P(ByModel, PredictionStopsARolloutAtItsCusp) {
+  const SafetyModel model = GetParam();
+  CooperationOptions o = coopOptions(model);
+  o.prediction_horizon = 2.5;
+  const double limit = o.zoneLimit();
+  // RT1 parked; RT2 1.0 m of clearance behind it still rolls towards it at 0.5 m/s, but its
+  // navigator already reverses (intended -0.5 m/s) after a cusp 0.3 m ahead: predicted clearance
+  // 0.7 m, no stop. Unknown rollout: 1.25 m ahead at the observed speed, too close.
+  TractorObservation rt1 = obs({150, 20, 0}, 3, 0, rt1Pass(0));
+  rt1.speed = 0.0;
+  rt1.route_done = true;
+  TractorObservation rt2 = obs({150.0 - centreGapFor(model, limit + 1.0), 20, 0}, 3, 0, rt2Pass(0));
+  rt2.speed = 0.5;
+  rt2.intended_speed = -0.5;
+  rt2.rollout_distance = 0.3;
+  TurningCooperation coop(o, pOnly(), kRT1, kRT2);
+  CooperationOutput out = coop.step(0.1, rt1, rt2);
+  EXPECT_NEAR(out.status.predicted_zone_distance, limit + 0.7, 1e-9);
+  EXPECT_FALSE(out.rt2.stop) << out.rt2.wait_reason;
+  rt2.rollout_distance = std::numeric_limits<double>::infinity();
+  TurningCooperation unknown(o, pOnly(), kRT1, kRT2);
+  EXPECT_TRUE(unknown.step(0.1, rt1, rt2).rt2.stop);
+  // The rollout caps only the motion against the intended direction: driving on towards RT1 as
+  // intended, the same 0.3 m does not shorten the prediction.
+  rt2.intended_speed = 0.5;
+  rt2.rollout_distance = 0.3;
+  TurningCooperation ahead(o, pOnly(), kRT1, kRT2);
+  EXPECT_TRUE(ahead.step(0.1, rt1, rt2).rt2.stop);
+  rt2.rollout_distance = -1.0;
+  EXPECT_THROW(ahead.step(0.1, rt1, rt2), InvalidInput);
+}
+
 TEST(TurningCooperation, PredictionFollowsTheCurrentArc) {
   // RT1 on a 4 m radius left arc heading +y, centre (146, 20): after a quarter circle (6.283 m) it
   // is at (146, 24) heading -x. RT2 stands at (140, 24.0) heading +x: its front is at 143.3, RT1's

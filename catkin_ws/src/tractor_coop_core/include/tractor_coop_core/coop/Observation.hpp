@@ -29,6 +29,11 @@ struct TractorObservation {
   /// end), m >= 0; caps the zone prediction so a tractor may approach its own stopping point near a
   /// standing one. +inf = unknown.
   double stop_distance = std::numeric_limits<double>::infinity();
+  /// While the navigator already drives the leg after a cusp and the tractor, dead time behind, still
+  /// rolls towards that cusp (observed and intended speed of opposite sign): the distance left to the
+  /// cusp, m >= 0. Caps the prediction at the observed speed, which otherwise runs on past the cusp
+  /// for the whole horizon. +inf = unknown (stop_distance caps both).
+  double rollout_distance = std::numeric_limits<double>::infinity();
   /// Curvature the tractor is steering now, 1/m (+ = left, yaw rate / speed); the zone prediction
   /// follows this arc instead of a straight line (turns are 4 m radius arcs). 0 = straight.
   double curvature = 0.0;

@@ -30,7 +30,7 @@ target_link_libraries(gnss_input ${PROJECT_NAME} ${catkin_LIBRARIES})
 add_dependencies(gnss_input ${catkin_EXPORTED_TARGETS})
 target_compile_options(gnss_input PRIVATE -Wall -Wextra -Werror)
 
-install(TARGETS ${PROJECT_NAME} gnss_input
+install(TARGETS gnss_input ${PROJECT_NAME}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -53,7 +53,7 @@ if(CATKIN_ENABLE_TESTING)
   # navigator start-up checks. Built here because it needs the core, this package and the link.
   find_package(GTest REQUIRED)
   find_package(tractor_coop_link REQUIRED)
-  add_executable(config_validation_test ${TRACTOR_COOP_REPO_DIR}/test/config_validation_test.cpp)
+  add_executable(config_validation_test test/config_validation_build.cpp)
   target_include_directories(config_validation_test SYSTEM PRIVATE ${tractor_coop_link_INCLUDE_DIRS})
   target_link_libraries(config_validation_test ${PROJECT_NAME} ${tractor_coop_link_LIBRARIES} ${catkin_LIBRARIES}
     GTest::gtest GTest::gtest_main)

@@ -141,6 +141,20 @@ with open(bad_order, "w") as f:
     f.write("name: bad_order\nfield: %s/config/fields/paper.yaml\nplanner: {order: zigzag}\n"
             "tractors: {rt1: %s/config/tractors/rt1.yaml, rt2: %s/config/tractors/rt2.yaml}\n" % (repo, repo, repo))
 
+def fnv1a(text):
+    h = 14695981039346656037
+    for byte in text.encode():
+        h = ((h ^ byte) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+# A well-formed progress journal (control/ProgressJournal.cpp format) written by another tractor.
+rt2_journal = os.path.join(tmp, "rt2.journal")
+body = ("tractor_coop_progress 1\ntractor_id rt2\nroute_fingerprint 1\nsegment_index 3\narc_length 12.5\n"
+        "sequence 9\n")
+with open(rt2_journal, "w") as f:
+    f.write(body + "checksum %016x\n" % fnv1a(body))
+
 good = {"tractor_id": "rt1", "scenario_file": scenario, "can_driver": "loopback", "can_interface": bus}
 # (name, parameter overrides (None deletes), text the output must contain)
 bad_runs = [
@@ -162,6 +176,8 @@ bad_runs = [
     ("unknown_tractor_id", {"tractor_id": "rt3"}, "tractor_id"),
     ("control_period_too_long", {"control_period": 5.0}, "control_period"),
     ("ecu_address_out_of_range", {"ecu_address": 300}, "ecu_address"),
+    ("journal_in_missing_directory", {"journal_file": os.path.join(tmp, "no_such_dir", "rt1.journal")}, "journal_file"),
+    ("journal_of_another_tractor", {"journal_file": rt2_journal}, "journal_file"),
 ]
 
 

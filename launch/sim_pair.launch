@@ -16,7 +16,6 @@
   <arg name="run_id" default="pair"/>    <!-- unique per concurrent run: CAN bus names -->
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>  <!-- unique port per concurrent run -->
   <arg name="key_file" default="$(arg out)/pair.key"/>  <!-- made on first use when missing -->
-  <arg name="seed" default="1"/>         <!-- rt1's GNSS seed; rt2 uses seed + 1 like the batch simulator -->
   <arg name="rviz" default="false"/>     <!-- false = headless -->
   <arg name="record_bag" default="true"/>
   <arg name="record_lcm" default="true"/>
@@ -32,11 +31,13 @@
          command="/usr/bin/python3 $(dirname)/../scripts/lib/sim_scenario.py $(arg scenario) $(arg out)/scenario.yaml --safety-model '$(arg safety_model)' --pass-order '$(arg pass_order)' --spacing '$(arg spacing)'"/>
 
   <node name="sim_clock" pkg="tractor_coop_sim" type="sim_clock" required="true"
-        launch-prefix="$(arg prefix) wait-participants /sim_clock/participants --">
+        launch-prefix="$(arg prefix) wait-ready /sim_clock/startup_markers --">
     <param name="step" value="$(arg step)"/>
     <param name="rate" value="$(arg rate)"/>
     <param name="startup_timeout" value="60"/>
     <param name="silence_timeout" value="5"/>
+    <!-- Read by the launch-prefix only: the last registration of each participant before its timer. -->
+    <rosparam param="startup_markers">["pub /rt1/ground_truth/pose /rt1/ecu_stub", "sub /rt1/coop/command /rt1/navigator", "pub /rt2/ground_truth/pose /rt2/ecu_stub", "sub /rt2/coop/command /rt2/navigator", "sub /rt2/state /rt2/tractor_coop_server", "pub /metrics_recorder/progress /metrics_recorder"]</rosparam>
     <rosparam param="participants">[/rt1/ecu_stub, /rt1/navigator, /rt2/ecu_stub, /rt2/navigator, /rt2/tractor_coop_server, /metrics_recorder]</rosparam>
   </node>
 
@@ -44,14 +45,12 @@
     <arg name="id" value="rt1"/>
     <arg name="scenario" value="$(arg out)/scenario.yaml"/>
     <arg name="run_id" value="$(arg run_id)"/>
-    <arg name="seed" value="$(arg seed)"/>
     <arg name="candump_log" value="$(arg out)/candump_rt1.log"/>
   </include>
   <include file="$(dirname)/include/sim_tractor.launch">
     <arg name="id" value="rt2"/>
     <arg name="scenario" value="$(arg out)/scenario.yaml"/>
     <arg name="run_id" value="$(arg run_id)"/>
-    <arg name="seed" value="$(eval int(arg('seed')) + 1)"/>
     <arg name="candump_log" value="$(arg out)/candump_rt2.log"/>
   </include>
 
@@ -91,6 +90,8 @@
     <param name="time_limit" value="$(arg time_limit)"/>
     <param name="run_name" value="pair"/>
     <param name="wait_for_link" value="true"/>
+    <!-- The server creates its cycle timer only once sim time is valid (after the first tick). -->
+    <rosparam param="admit">[/rt2/tractor_coop_server]</rosparam>
     <remap from="safety_status" to="rt2/safety_status"/>
   </node>
   <node name="coop_markers" pkg="tractor_coop_viz" type="coop_markers">

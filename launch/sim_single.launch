@@ -7,7 +7,6 @@
   <arg name="rate" default="0"/>         <!-- real-time factor cap; 0 = as fast as the nodes keep up -->
   <arg name="step" default="0.05"/>      <!-- s of sim time per clock tick -->
   <arg name="run_id" default="single"/>  <!-- unique per concurrent run: loopback CAN bus name -->
-  <arg name="seed" default="1"/>
   <arg name="rviz" default="false"/>
   <arg name="record_bag" default="true"/>
   <arg name="progress_file" default="$(arg out)/progress.txt"/>
@@ -22,11 +21,13 @@
          command="/usr/bin/python3 $(dirname)/../scripts/lib/sim_scenario.py $(arg scenario) $(arg out)/scenario.yaml"/>
 
   <node name="sim_clock" pkg="tractor_coop_sim" type="sim_clock" required="true"
-        launch-prefix="$(arg prefix) wait-participants /sim_clock/participants --">
+        launch-prefix="$(arg prefix) wait-ready /sim_clock/startup_markers --">
     <param name="step" value="$(arg step)"/>
     <param name="rate" value="$(arg rate)"/>
     <param name="startup_timeout" value="60"/>
     <param name="silence_timeout" value="5"/>
+    <!-- Read by the launch-prefix only: the last registration of each participant before its timer. -->
+    <rosparam param="startup_markers">["pub /rt1/ground_truth/pose /rt1/ecu_stub", "sub /rt1/coop/command /rt1/navigator", "pub /metrics_recorder/progress /metrics_recorder"]</rosparam>
     <rosparam param="participants">[/rt1/ecu_stub, /rt1/navigator, /metrics_recorder]</rosparam>
   </node>
 
@@ -34,7 +35,6 @@
     <arg name="id" value="rt1"/>
     <arg name="scenario" value="$(arg out)/scenario.yaml"/>
     <arg name="run_id" value="$(arg run_id)"/>
-    <arg name="seed" value="$(arg seed)"/>
     <arg name="candump_log" value="$(arg out)/candump_rt1.log"/>
   </include>
 

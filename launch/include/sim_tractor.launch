@@ -1,27 +1,25 @@
 <launch>
   <!-- One simulated tractor computer, in its namespace (rt1 or rt2): the stub ECU (vehicle plant,
        GNSS/IMU) on its own loopback CAN bus, the navigator on that bus, and robot_state_publisher for
-       the fixed frames. The ECU starts at the tractor's planned start pose (scripts/lib/sim_node_prefix.sh
-       asks tractor_coop_job for it). Every node runs on sim time; ECU and navigator are lock-step
+       the fixed frames. ECU and navigator read the same job (scenario file): the ECU takes its
+       tractor config, planned start pose and GNSS seed from it (rt2: sim.seed + 1, as the batch
+       simulator). Every node runs on sim time; ECU and navigator are lock-step
        participants of the sim clock (see docs/main_job.md). -->
   <arg name="id"/>                <!-- rt1 | rt2 -->
   <arg name="scenario"/>          <!-- the run's scenario file (absolute) -->
   <arg name="run_id"/>            <!-- makes the loopback CAN bus name unique per run -->
-  <arg name="seed"/>              <!-- GNSS noise seed (batch simulator: rt1 = sim.seed, rt2 = sim.seed + 1) -->
   <arg name="candump_log" default=""/>
   <arg name="tractor_config" default="$(dirname)/../../config/tractors/$(arg id).yaml"/>
   <arg name="ecu_cycle" default="0.05"/>  <!-- s, ECU and plant step (the batch simulator's dt) -->
   <arg name="bus_directory" default="/tmp/tractor_coop_can"/>
-  <arg name="prefix" default="$(dirname)/../../scripts/lib/sim_node_prefix.sh"/>
 
   <group ns="$(arg id)">
-    <node name="ecu_stub" pkg="tractor_coop_can" type="ecu_stub" required="true" output="screen"
-          launch-prefix="$(arg prefix) start-pose $(arg scenario) $(arg id) --">
+    <node name="ecu_stub" pkg="tractor_coop_can" type="ecu_stub" required="true" output="screen">
       <param name="driver" value="loopback"/>
       <param name="bus" value="$(arg id)_$(arg run_id)"/>
       <param name="bus_directory" value="$(arg bus_directory)"/>
-      <param name="tractor_config" value="$(arg tractor_config)"/>
-      <param name="seed" value="$(arg seed)"/>
+      <param name="scenario_file" value="$(arg scenario)"/>
+      <param name="tractor_id" value="$(arg id)"/>
       <param name="cycle_period" value="$(arg ecu_cycle)"/>
       <param name="candump_log" value="$(arg candump_log)"/>
     </node>

@@ -1,14 +1,13 @@
 #!/usr/bin/env bash
 # launch-prefix helper of the simulation launch files (launch/sim_*.launch).
-#   sim_node_prefix.sh start-pose SCENARIO ID -- NODE ARGS...  runs the node with the tractor's planned
-#       start pose as private parameters (_start_x:=... _start_y:=... _start_yaw:=...)
 #   sim_node_prefix.sh key FILE -- NODE ARGS...  makes the pairing key FILE if it does not exist yet
 #       (under a lock: both link nodes start together), then runs the node
-#   sim_node_prefix.sh wait-participants PARAM -- NODE ARGS...  (for the sim clock) waits until every node
-#       named in the list parameter PARAM has advertised /sim/ack, then runs NODE. A participant creates
-#       its timer right after that, at sim time 0, so the clock's first tick fires every participant's
-#       timer once and each acknowledges it; a participant whose timer was created after the first tick
-#       would wait for the next tick, which the clock only gives once everybody has acknowledged.
+#   sim_node_prefix.sh wait-ready PARAM -- NODE ARGS...  (for the sim clock) waits until every marker in
+#       the list parameter PARAM ("pub|sub TOPIC NODE": NODE publishes / subscribes TOPIC) is registered
+#       with the master, then runs NODE. Each marker is the last registration a participant makes
+#       before it creates its timer: a timer created before the clock's first tick fires on that tick,
+#       one created after it waits for the next tick, which the clock only gives once every participant
+#       has acknowledged: a deadlock at start (see docs/main_job.md).
 #   sim_node_prefix.sh lcm-log URL FILE -- IGNORED...  runs lcm-logger on the link's URL into FILE instead
 #       of the node roslaunch names (roslaunch needs a node type; this records the LCM traffic)
 set -euo pipefail
@@ -17,13 +16,6 @@ export PATH="/usr/sbin:/usr/bin:/sbin:/bin:${PATH}"  # Debian python3 and the RO
 tool() { catkin_find --first-only --libexec "$1" "$2" || { echo "sim_node_prefix.sh: $2 of $1 not built" >&2; exit 2; }; }
 cmd="${1:-}"
 case "$cmd" in
-  start-pose)
-    scenario="$2"; id="$3"; shift 3
-    [ "${1:-}" = "--" ] && shift
-    pose=$("$(tool tractor_coop_sim tractor_coop_job)" start-pose "$scenario" "$id")
-    # shellcheck disable=SC2086
-    exec "$@" $pose
-    ;;
   key)
     key="$2"; shift 2
     [ "${1:-}" = "--" ] && shift
@@ -34,7 +26,7 @@ case "$cmd" in
     ) 9>"$key.lock"
     exec "$@"
     ;;
-  wait-participants)
+  wait-ready)
     param="$2"; shift 2
     [ "${1:-}" = "--" ] && shift
     /usr/bin/python3 - "$param" <<'PY'
@@ -42,18 +34,18 @@ import sys, time
 import rosgraph
 param = sys.argv[1]
 master = rosgraph.Master("/sim_clock_starter")
-names = set(master.getParam(param))
+markers = [m.split() for m in master.getParam(param)]
 deadline = time.monotonic() + 120.0
 while True:
-    pubs, _, _ = master.getSystemState()
-    ack = set(n for t, nodes in pubs if t == "/sim/ack" for n in nodes)
-    missing = names - ack
+    pubs, subs, _ = master.getSystemState()
+    table = {"pub": {t: set(n) for t, n in pubs}, "sub": {t: set(n) for t, n in subs}}
+    missing = [" ".join(m) for m in markers if m[2] not in table[m[0]].get(m[1], set())]
     if not missing:
         break
     if time.monotonic() > deadline:
-        sys.exit("sim_node_prefix.sh: participants never came up: " + " ".join(sorted(missing)))
+        sys.exit("sim_node_prefix.sh: participants not ready within 120 s: " + "; ".join(missing))
     time.sleep(0.2)  # polling the master, with a deadline
-time.sleep(0.5)  # grace for the few statements between advertising /sim/ack and creating the timer
+time.sleep(0.2)  # the registration returned; the timer is created by the next statement
 PY
     exec "$@"
     ;;
@@ -62,7 +54,7 @@ PY
     exec lcm-logger --lcm-url="$url" --force "$file"
     ;;
   *)
-    echo "usage: sim_node_prefix.sh start-pose SCENARIO ID -- NODE... | key FILE -- NODE... | lcm-log URL FILE -- ..." >&2
+    echo "usage: sim_node_prefix.sh key FILE -- NODE... | lcm-log URL FILE -- ..." >&2
     exit 2
     ;;
 esac

@@ -19,6 +19,7 @@
 #include "tractor_coop_core/sim/RunRecorder.hpp"
 #include "tractor_coop_msgs/CoopCommand.h"
 #include "tractor_coop_msgs/SafetyStatus.h"
+#include "tractor_coop_msgs/SimAck.h"
 #include "tractor_coop_msgs/TractorState.h"
 #include "tractor_coop_ros/Conversions.hpp"
 #include "tractor_coop_ros/Job.hpp"
@@ -42,6 +43,8 @@ struct RecorderNodeOptions {
   double progress_period = 0.5;   // wall s between progress-file updates
   std::string run_name;           // shown in the progress line
   bool wait_for_link = false;     // hold the clock until rt1/link_state and rt2/link_state are "healthy"
+  std::vector<std::string> admit;  // participants that create their timer only after the first tick
+  double admit_period = 0.1;       // s, their timer period
 };
 
 /// What the recorder last heard about one tractor.
@@ -80,6 +83,10 @@ int main(int argc, char** argv) {
     tractor_coop::requireInRange(pnh.resolveName("progress_period"), o.progress_period, 0.05, 60.0);
     o.run_name = optionalParam<std::string>(pnh, "run_name", job.scenario.name);
     o.wait_for_link = optionalParam<bool>(pnh, "wait_for_link", false);
+    if (pnh.hasParam("admit") && !pnh.getParam("admit", o.admit))
+      tractor_coop::failInput(pnh.resolveName("admit"), "<not a list of strings>", "must be a list of node names");
+    o.admit_period = optionalParam<double>(pnh, "admit_period", o.admit_period);
+    tractor_coop::requireInRange(pnh.resolveName("admit_period"), o.admit_period, 0.001, 10.0);
     std::filesystem::create_directories(o.out_dir);
     // Files of an earlier run would look like this run's result to whoever waits for them.
     for (const char* f : {"metrics.json", "timeseries.csv", "run_info.json"}) std::filesystem::remove(o.out_dir + "/" + f);
@@ -136,10 +143,30 @@ int main(int argc, char** argv) {
     };
 
     tractor_coop_ros::SimAcknowledger ack(nh, o.sample_period);
+    // Startup admission. A participant that waits for a valid sim time before creating its timer
+    // (the cooperation server does) creates it at the first tick T0, so nothing of it is due before
+    // T0 + its period, yet the clock waits at T0 for its first acknowledgement. Saying exactly that
+    // on its behalf, once, lets the clock start; from its first own ack on it paces the clock as usual.
+    ros::Publisher admit_pub = nh.advertise<tractor_coop_msgs::SimAck>("/sim/ack", 10);
+    bool admitted = o.admit.empty();
+    const auto admit = [&](const ros::Time& t0) {
+      if (admitted) return;
+      admitted = true;
+      for (const std::string& name : o.admit) {
+        tractor_coop_msgs::SimAck a;
+        a.node = ros::names::resolve(name);
+        a.stamp = t0;
+        a.period = o.admit_period;
+        admit_pub.publish(a);
+        ROS_INFO("metrics_recorder: admitted %s at %.2f s (first due at %.2f s)", a.node.c_str(), t0.toSec(),
+                 t0.toSec() + o.admit_period);
+      }
+    };
     bool started = false, finished = false, any_sample = false;
     ros::Time t0;
     ros::WallTime wall_t0;
     std::string failure;
+    ros::Publisher progress_pub;  // ~progress: the progress line, latched
 
     const auto writeOutputs = [&](const std::string& why) {
       const tractor_coop::RunMetrics m = recorder.metrics(why);
@@ -164,7 +191,6 @@ int main(int argc, char** argv) {
     };
 
     const auto writeProgress = [&](bool final_line) {
-      if (o.progress_file.empty()) return;
       const double sim_t = recorder.lastTime();
       const double wall = started ? (ros::WallTime::now() - wall_t0).toSec() : 0.0;
       const double speedup = wall > 0.0 ? sim_t / wall : 0.0;
@@ -184,6 +210,10 @@ int main(int argc, char** argv) {
       line << o.run_name << ": passes " << recorder.passesDone() << "/" << recorder.passesTotal() << ", sim "
            << fmt("%.0f s", sim_t) << " (" << fmt("%.1f", sim_t / 60.0) << " min), speed-up " << fmt("%.1fx", speedup)
            << ", " << eta;
+      std_msgs::String msg;
+      msg.data = line.str();
+      if (progress_pub) progress_pub.publish(msg);
+      if (o.progress_file.empty()) return;
       const std::string tmp = o.progress_file + ".tmp";
       std::ofstream(tmp) << line.str() << "\n";
       std::rename(tmp.c_str(), o.progress_file.c_str());  // readers never see half a line
@@ -212,6 +242,7 @@ int main(int argc, char** argv) {
         have_pending = true;
         return;
       }
+      admit(now);
       bool ready = true;
       for (const std::string& id : ids) ready = ready && in[id].have_state && in[id].have_truth;
       if (!ready) {
@@ -263,11 +294,18 @@ int main(int argc, char** argv) {
       ack.done(now);
     });
 
+    // Advertised after the timer on purpose: the sim clock's launch-prefix waits for this
+    // registration, so the timer exists before the clock's first tick (docs/main_job.md).
+    progress_pub = pnh.advertise<std_msgs::String>("progress", 1, true);
+
     ros::WallTimer gate = nh.createWallTimer(ros::WallDuration(0.05), [&](const ros::WallTimerEvent&) {
       if (gate_open || !linkHealthy()) return;
       gate_open = true;
       ROS_INFO("metrics_recorder: link healthy at both ends: the clock may run");
-      if (have_pending) ack.done(pending);
+      if (have_pending) {
+        admit(pending);
+        ack.done(pending);
+      }
     });
 
     ros::WallTimer progress = nh.createWallTimer(ros::WallDuration(o.progress_period), [&](const ros::WallTimerEvent&) {

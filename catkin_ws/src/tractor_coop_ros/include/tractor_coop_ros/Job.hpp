@@ -21,7 +21,8 @@ struct Job {
 };
 
 /// Loads and plans a scenario file; InvalidInput naming `param` (the ROS parameter that gave the
-/// file) or the scenario key at fault.
+/// file) or the scenario key at fault. In formation mode RT1's route ends with the batch
+/// simulator's park-out leg (sim.park_out), so every node drives and judges the same route.
 Job loadJob(const std::string& param, const std::string& scenario_file);
 
 }  // namespace tractor_coop_ros

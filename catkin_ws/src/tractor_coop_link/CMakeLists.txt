@@ -14,6 +14,7 @@ find_package(yaml-cpp REQUIRED)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
@@ -36,11 +37,14 @@ add_custom_command(
   VERBATIM)
 add_custom_target(${PROJECT_NAME}_lcmgen DEPENDS ${LCM_GEN_HEADERS})
 
+# The generated LCM headers live in the devel space (like generated ROS messages), so dependents
+# see them; LCM and libsodium are linked into the library itself and need no export (their headers
+# are in /usr/include).
+#catkin_lint: ignore_once external_include_path
 catkin_package(
   INCLUDE_DIRS include nodes/include ${LCM_GEN_INCLUDE_DIR}
   LIBRARIES ${PROJECT_NAME} ${PROJECT_NAME}_ros
   CATKIN_DEPENDS diagnostic_msgs roscpp std_msgs tractor_coop_core tractor_coop_msgs tractor_coop_ros
-  DEPENDS LCM SODIUM
 )
 
 add_library(${PROJECT_NAME}
@@ -55,9 +59,9 @@ add_library(${PROJECT_NAME}
   src/SecureLink.cpp
   src/LinkConfig.cpp)
 add_dependencies(${PROJECT_NAME} ${PROJECT_NAME}_lcmgen)
+#catkin_lint: ignore_once external_directory
 target_include_directories(${PROJECT_NAME} PUBLIC
   ${PROJECT_SOURCE_DIR}/include ${LCM_GEN_INCLUDE_DIR})
-target_include_directories(${PROJECT_NAME} SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME} PUBLIC
   ${tractor_coop_core_LIBRARIES} PkgConfig::LCM PkgConfig::SODIUM Threads::Threads yaml-cpp)
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)

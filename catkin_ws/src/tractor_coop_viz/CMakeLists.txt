@@ -10,6 +10,7 @@ pkg_check_modules(OGRE REQUIRED IMPORTED_TARGET OGRE)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 
 catkin_package(
   INCLUDE_DIRS include
@@ -21,7 +22,6 @@ catkin_package(
 # Marker building, plan reading and route playback: plain functions on ROS message types.
 add_library(${PROJECT_NAME} src/Markers.cpp src/RoutePlayback.cpp src/CoopMarkers.cpp)
 target_include_directories(${PROJECT_NAME} PUBLIC include)
-target_include_directories(${PROJECT_NAME} SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME} ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME} ${catkin_EXPORTED_TARGETS})
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)

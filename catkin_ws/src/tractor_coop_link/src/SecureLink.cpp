@@ -1,5 +1,7 @@
 #include "tractor_coop_link/SecureLink.hpp"
 
+#include <exception>
+
 #include <sodium.h>
 
 #include <algorithm>
@@ -148,7 +150,16 @@ void SecureLink::tick() {
       if (next_heartbeat_ns_ <= now) next_heartbeat_ns_ = now + heartbeat_period_ns_;
     }
   }
-  if (due) sendHeartbeat(now);
+  // A failed send (radio interface down: "network unreachable") must not skip the watchdog:
+  // that is exactly when the link has to be declared lost. Run it, then report the failure.
+  std::exception_ptr send_error;
+  if (due) {
+    try {
+      sendHeartbeat(now);
+    } catch (...) {
+      send_error = std::current_exception();
+    }
+  }
   std::vector<LinkEvent> events;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -158,6 +169,7 @@ void SecureLink::tick() {
     }
   }
   emit(events);
+  if (send_error) std::rethrow_exception(send_error);
 }
 
 int SecureLink::poll(double timeout_s) {

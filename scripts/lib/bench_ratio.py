@@ -6,7 +6,7 @@ import sys
 
 def median_ns(data, name):
     for b in data["benchmarks"]:
-        if b.get("run_name", b["name"]).startswith(name) and b.get("aggregate_name") == "median":
+        if b.get("run_name", b["name"]) == name and b.get("aggregate_name") == "median":
             scale = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}[b["time_unit"]]
             return b["cpu_time"] * scale
     raise SystemExit(f"benchmark {name} not found")

@@ -106,8 +106,10 @@ def main():
                      f"{t.get('stops')} stops)")
         S.append(f"minimum distances: robots (GNSS antennas) {num(pair.get('min_antenna_distance'), '{:.2f}')} m "
                  f"at {num(pair.get('min_antenna_distance_time'), '{:.0f}')} s, {pair.get('safety_model')} zones "
-                 f"{num(pair.get('min_zone_distance'), '{:.2f}')} m at {num(pair.get('min_zone_distance_time'), '{:.0f}')} s, "
-                 f"rectangles {num(pair.get('min_rect_distance'), '{:.2f}')} m (limit {num(pair.get('zone_limit'), '{:g}')} m); "
+                 f"{num(pair.get('min_zone_distance'), '{:.2f}')} m at {num(pair.get('min_zone_distance_time'), '{:.0f}')} s"
+                 + ("" if pair.get("safety_model") == "rectangle"
+                    else f", rectangles {num(pair.get('min_rect_distance'), '{:.2f}')} m")
+                 + f" (limit {num(pair.get('zone_limit'), '{:g}')} m); "
                  + ("COLLISION" if pair.get("collision") else "no collision"))
     for t in pair.get("tractors", []):
         S.append(f"{t['id']} lateral error RMS: passes {num(t.get('lateral_rms_pass') * 100, '{:.1f}')} cm, "

@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
     }
     return usage(std::cerr, 2);
   } catch (const std::exception& e) {
-    std::cerr << "tractor_coop_job: " << e.what() << "\n";
+    std::cerr << "tractor_coop_job: " << file << ": " << e.what() << "\n";
     return 2;
   }
 }

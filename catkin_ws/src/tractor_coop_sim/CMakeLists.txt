@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.10)
 project(tractor_coop_sim)
 
-find_package(catkin REQUIRED COMPONENTS geometry_msgs roscpp rosgraph_msgs tractor_coop_core tractor_coop_msgs tractor_coop_ros)
+find_package(catkin REQUIRED COMPONENTS geometry_msgs roscpp rosgraph_msgs std_msgs tractor_coop_core tractor_coop_msgs tractor_coop_ros)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -11,7 +11,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}
-  CATKIN_DEPENDS geometry_msgs roscpp rosgraph_msgs tractor_coop_core tractor_coop_msgs tractor_coop_ros
+  CATKIN_DEPENDS geometry_msgs roscpp rosgraph_msgs std_msgs tractor_coop_core tractor_coop_msgs tractor_coop_ros
 )
 
 # Plain C++ (no ROS): the barrier logic, tested without a roscore.
@@ -36,7 +36,7 @@ target_link_libraries(tractor_coop_job ${catkin_LIBRARIES})
 add_dependencies(tractor_coop_job ${catkin_EXPORTED_TARGETS})
 target_compile_options(tractor_coop_job PRIVATE -Wall -Wextra -Werror)
 
-install(TARGETS ${PROJECT_NAME} sim_clock metrics_recorder tractor_coop_job
+install(TARGETS metrics_recorder sim_clock tractor_coop_job ${PROJECT_NAME}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

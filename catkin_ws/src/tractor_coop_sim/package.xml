@@ -10,6 +10,7 @@
   <depend>geometry_msgs</depend>
   <depend>roscpp</depend>
   <depend>rosgraph_msgs</depend>
+  <depend>std_msgs</depend>
   <depend>tractor_coop_core</depend>
   <depend>tractor_coop_msgs</depend>
   <depend>tractor_coop_ros</depend>

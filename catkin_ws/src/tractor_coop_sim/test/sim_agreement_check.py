@@ -79,12 +79,15 @@ class SimAgreementTest(unittest.TestCase):
         rel = abs(ros["total_time"] / batch["total_time"] - 1.0)
         self.assertLessEqual(rel, total_tol, f"total time: ROS {ros['total_time']:.1f} s, batch "
                              f"{batch['total_time']:.1f} s ({rel:.2%} apart, tolerance {total_tol:.0%})")
+        check_waits = rospy.get_param("~check_waits", True)
         for tr, tb in zip(ros["tractors"], batch["tractors"]):
             self.assertEqual(tr["id"], tb["id"])
             self.assertEqual(len(tr["wait_per_turn"]), len(tb["wait_per_turn"]))
             for k, (a, b) in enumerate(zip(tr["wait_per_turn"], tb["wait_per_turn"])):
-                self.assertLessEqual(abs(a - b), wait_tol,
-                                     f"{tr['id']} turn {k}: waited {a:.1f} s in ROS, {b:.1f} s in batch")
+                rospy.loginfo("%s turn %d: waited %.1f s in ROS, %.1f s in batch", tr["id"], k, a, b)
+                if check_waits:
+                    self.assertLessEqual(abs(a - b), wait_tol,
+                                         f"{tr['id']} turn {k}: waited {a:.1f} s in ROS, {b:.1f} s in batch")
 
         with open(scenario) as f:
             doc = yaml.safe_load(f)

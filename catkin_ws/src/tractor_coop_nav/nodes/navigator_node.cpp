@@ -136,18 +136,25 @@ int main(int argc, char** argv) {
       msg.tractor_id = id;
       msg.pose = tractor_coop_ros::toMessage(s.pose);
       msg.speed = s.speed;
-      msg.curvature = s.curvature;
+      // The cooperation's view (Navigator::state().observation): vehicle's pass and T_F, prediction fields.
+      const tractor_coop::TractorObservation& ob = s.observation;
+      msg.curvature = ob.curvature;
+      msg.has_prediction = true;
+      msg.intended_speed = ob.intended_speed;
+      msg.stop_distance = ob.stop_distance;
+      msg.rollout_distance = ob.rollout_distance;
       // Indices and pass geometry of the whole route (the navigator drives its resumed part).
       const std::size_t segment = static_cast<std::size_t>(s.segment_index) + offset;
-      const tractor_coop::TractorObservation pass = tractor_coop_nav::observationAt(route, segment);
+      const std::size_t vsegment = static_cast<std::size_t>(s.vehicle_segment_index) + offset;
+      const tractor_coop::TractorObservation pass = tractor_coop_nav::observationAt(route, vsegment);
       msg.segment_index = static_cast<int>(segment);
       msg.pass_index = pass.pass_index;
       msg.pass_start.x = pass.pass_start.x();
       msg.pass_start.y = pass.pass_start.y();
       msg.pass_end.x = pass.pass_end.x();
       msg.pass_end.y = pass.pass_end.y();
-      msg.swath = route.segments[segment].swath;
-      msg.turn_state = static_cast<std::uint8_t>(s.turn_state);
+      msg.swath = route.segments[vsegment].swath;
+      msg.turn_state = static_cast<std::uint8_t>(ob.turn_state);
       msg.d1 = s.d1;
       msg.lateral_error = s.lateral_error;
       msg.stopped = s.stopped;

@@ -50,6 +50,8 @@ Navigator::Navigator(const NavigatorOptions& options, const TractorRoute& route,
     : options_(validated(options)),
       route_(route),
       follower_(route, vehicle, tracker),
+      passes_(routePassTable(route)),
+      max_speed_(std::min(vehicle.robot_max_speed, options.robot_speed_limit)),
       bus_(bus),
       decoder_([&] {
         can::DecoderOptions d;
@@ -70,6 +72,7 @@ void Navigator::onPose(const Pose2& estimate, double stamp) {
 }
 
 void Navigator::onCooperation(const CooperationCommand& c) {
+  last_command_ = c;
   coop_stop_ = c.stop;
   coop_reason_ = c.stop ? c.wait_reason : "";
   follower_.setSpeedLimit(c.speed_limit);
@@ -88,6 +91,8 @@ void Navigator::readBus() {
     ++rx_pgn_[pgn];
     if (const auto* w = std::get_if<can::WheelBasedSpeedDistance>(&r.frame->message)) {
       ecu_speed_ = w->direction == can::MachineDirection::kReverse ? -w->speed : w->speed;
+    } else if (const auto* g = std::get_if<can::GuidanceMachineInfo>(&r.frame->message)) {
+      ecu_curvature_ = g->estimated_curvature;  // what the vehicle steers, dead time behind the command
     }
   }
 }
@@ -152,11 +157,15 @@ void Navigator::updateState() {
   state_.speed = ecu_speed_;
   state_.curvature = follower_.lastCommand().curvature;
   state_.segment_index = static_cast<int>(follower_.segmentIndex());
-  state_.observation = observationAt(route_, follower_.segmentIndex());
-  state_.observation.pose = estimate_;
-  state_.observation.speed = ecu_speed_;
-  state_.observation.turn_state = follower_.turnState();
-  state_.observation.route_done = follower_.done();
+  state_.vehicle_segment_index = static_cast<int>(follower_.vehicleSegmentIndex());
+  // The batch simulator's way (control/FollowerObservation.hpp): vehicle view plus prediction fields.
+  FollowerObservationInput in;
+  in.estimate = estimate_;
+  in.speed = ecu_speed_;
+  in.curvature = ecu_curvature_ ? *ecu_curvature_ : follower_.lastCommand().curvature;
+  in.command = &last_command_;
+  in.max_speed = max_speed_;
+  state_.observation = observeFollower(follower_, route_, passes_, in);
   state_.swath = route_.segments[follower_.segmentIndex()].swath;
   state_.turn_state = follower_.turnState();
   state_.d1 = follower_.distanceToPassEnd();

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "tractor_coop_core/common/Validate.hpp"
+#include "tractor_coop_core/control/FollowerObservation.hpp"
 #include "tractor_coop_core/control/RouteFollower.hpp"
 #include "tractor_coop_core/coop/TurningCooperation.hpp"
 #include "tractor_coop_core/planning/CoveragePlanner.hpp"
@@ -19,32 +20,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// For each route segment: the ordinal of the pass the cooperation measures against (the pass being
-// worked, or for a turn the pass it leaves: the Observation contract) and that pass's end points.
-struct PassRef {
-  int ordinal = 0;
-  Eigen::Vector2d start{0.0, 0.0};
-  Eigen::Vector2d end{1.0, 0.0};
-};
-
-std::vector<PassRef> passTable(const TractorRoute& route) {
-  std::vector<PassRef> table(route.segments.size());
-  PassRef current;
-  int ordinal = -1;
-  for (std::size_t i = 0; i < route.segments.size(); ++i) {
-    const Segment& seg = route.segments[i];
-    if (seg.kind == Segment::Kind::Pass && !seg.points.empty()) {
-      ++ordinal;
-      current.ordinal = ordinal;
-      current.start = {seg.points.front().x, seg.points.front().y};
-      current.end = {seg.points.back().x, seg.points.back().y};
-    }
-    table[i] = current;
-    table[i].ordinal = std::max(ordinal, 0);
-  }
-  return table;
-}
 
 // Extends the last segment straight on by `length` m (the park-out leg, see SimOptions::park_out).
 TractorRoute withParkOut(TractorRoute route, double length) {
@@ -64,33 +39,6 @@ TractorRoute withParkOut(TractorRoute route, double length) {
   return route;
 }
 
-// Distance the tractor drives in direction `dir` from the projection (segment `seg`, polyline piece
-// starting at point `index`, arc length `s`) before the plan stops it: the next point driven the
-// other way (a cusp) or the route end. Walks on into the following segments (a turn continues a pass
-// without stopping).
-double distanceToPlannedStop(const TractorRoute& route, std::size_t seg, std::size_t index, double s, Direction dir) {
-  if (seg >= route.segments.size()) return 0.0;
-  const std::vector<TrajectoryPoint>* pts = &route.segments[seg].points;
-  if (index >= pts->size()) return 0.0;
-  double d = (*pts)[index].s - s;  // back to the piece start, so adding whole pieces below works
-  const TrajectoryPoint* prev = &(*pts)[index];
-  std::size_t j = index + 1;
-  for (;;) {
-    if (j >= pts->size()) {
-      if (++seg >= route.segments.size()) break;
-      pts = &route.segments[seg].points;
-      j = 0;
-      continue;
-    }
-    const TrajectoryPoint& p = (*pts)[j];
-    if (p.direction != dir) break;
-    d += j == 0 ? std::hypot(p.x - prev->x, p.y - prev->y) : p.s - prev->s;
-    prev = &p;
-    ++j;
-  }
-  return std::max(d, 0.0);
-}
-
 // One simulated tractor: plant, sensor, follower and the running figures.
 struct SimTractor {
   SimTractor(const TractorConfig& cfg, const TractorRoute& r, const Pose2& start, std::uint64_t seed,
@@ -99,7 +47,7 @@ struct SimTractor {
         plant(cfg.vehicle, start),
         sensor(cfg.gnss, seed),
         follower(route, cfg.vehicle, cfg.tracker),
-        passes(passTable(r)),
+        passes(routePassTable(r)),
         footprint(cfg.footprint),
         plant_max_speed(cfg.vehicle.robot_max_speed) {
     metrics.id = cfg.id;
@@ -110,7 +58,7 @@ struct SimTractor {
   VehiclePlant plant;
   GnssImuSensor sensor;
   RouteFollower follower;
-  std::vector<PassRef> passes;  // from the planned route (without the park-out leg)
+  std::vector<RoutePassRef> passes;  // from the planned route (without the park-out leg)
   TractorFootprint footprint;
   Pose2 estimate;
   TractorMetrics metrics;
@@ -129,58 +77,15 @@ struct SimTractor {
   double turn_time_sum = 0.0, turn_held_sum = 0.0;
   int turns_done = 0;
 
+  // The cooperation's view of this tractor: the one way shared with the ROS navigator.
   TractorObservation observe() const {
-    TractorObservation o;
-    o.pose = estimate;
-    o.speed = plant.speed();
-    // What the zone prediction needs (docs/cooperation.md, "What callers must fill"): the speed the
-    // navigator drives now unless held (it leads the observed one by the dead time, and says where
-    // a held tractor goes once let go), where its plan stops it anyway, and the steered curvature.
-    o.curvature = plant.curvature();
-    if (follower.done()) {
-      o.intended_speed = 0.0;
-      o.stop_distance = 0.0;
-    } else {
-      const PathProjection& cp = follower.commandedProjection();
-      double v = cp.speed_ref;
-      if (follower.turnState() == kWorking && command.speed_setpoint) v = *command.speed_setpoint;
-      v = std::min({v, command.speed_limit, plant_max_speed});
-      const Direction dir = follower.direction();
-      o.intended_speed = dir == Direction::Reverse ? -v : v;
-      // The commanded projection is of the pose the navigator predicts dead_time ahead: add the
-      // way from the tractor to it (over-estimates at a cusp, which only lengthens the prediction).
-      o.stop_distance = distanceToPlannedStop(route, follower.segmentIndex(), cp.index, cp.s, dir) +
-                        (follower.predictedPose().position() - estimate.position()).norm();
-      // Navigator past a cusp the tractor still rolls to: what is left of the vehicle's leg.
-      if (follower.vehicleDirection() != dir) o.rollout_distance = distanceToLegEnd();
-    }
-    // The vehicle view (where the tractor is, dead_time behind the commands): the cooperation
-    // must not release RT2 because RT1's navigator has switched to T_F 4 while the tractor
-    // itself is still reversing (docs/simulator.md).
-    o.turn_state = follower.vehicleTurnState();
-    o.route_done = follower.done();
-    const PassRef& p = passes[std::min(follower.vehicleSegmentIndex(), passes.size() - 1)];
-    o.pass_index = p.ordinal;
-    o.pass_start = p.start;
-    o.pass_end = p.end;
-    return o;
-  }
-
-  // Along the vehicle's leg from the point nearest to the estimate to the leg's last point (its
-  // cusp), plus the way to that nearest point: an upper bound within one point spacing.
-  double distanceToLegEnd() const {
-    const std::vector<TrajectoryPoint>& pts = route.segments[follower.vehicleSegmentIndex()].points;
-    const std::size_t last = std::min(follower.vehicleLegLast(), pts.size() - 1);
-    std::size_t nearest = std::min(follower.vehicleLegFirst(), last);
-    double best = kInf;
-    for (std::size_t i = nearest; i <= last; ++i) {
-      const double d = std::hypot(pts[i].x - estimate.x, pts[i].y - estimate.y);
-      if (d < best) {
-        best = d;
-        nearest = i;
-      }
-    }
-    return best + pts[last].s - pts[nearest].s;
+    FollowerObservationInput in;
+    in.estimate = estimate;
+    in.speed = plant.speed();
+    in.curvature = plant.curvature();
+    in.command = &command;
+    in.max_speed = plant_max_speed;
+    return observeFollower(follower, route, passes, in);
   }
 
   void apply(const CooperationCommand& c) {
@@ -201,7 +106,7 @@ void accountPassExit(SimTractor& tr, std::size_t segment, const Field& field, st
   if (segment >= tr.route.segments.size()) return;
   const Segment& seg = tr.route.segments[segment];
   if (seg.kind != Segment::Kind::Pass || seg.points.empty()) return;
-  const PassRef& pass = tr.passes[segment];
+  const RoutePassRef& pass = tr.passes[segment];
   const Eigen::Vector2d u = (pass.end - pass.start).normalized();
   const double to_end = (pass.end - tr.plant.pose().position()).dot(u);
   const double half_swath = 0.5 * field.spec().swath_width;
@@ -396,7 +301,7 @@ RunResult runScenario(const ScenarioOptions& sc) {
       const bool both_moving = std::fabs(tractors[0]->plant.speed()) > sc.sim.moving_speed &&
                                std::fabs(tractors[1]->plant.speed()) > sc.sim.moving_speed;
       if (both_moving) min_zone_moving = std::min(min_zone_moving, zone);
-      const PassRef& pr = tractors[0]->passes[std::min(tractors[0]->follower.segmentIndex(), tractors[0]->passes.size() - 1)];
+      const RoutePassRef& pr = tractors[0]->passes[std::min(tractors[0]->follower.segmentIndex(), tractors[0]->passes.size() - 1)];
       spacing = (p1.position() - p2.position()).dot((pr.end - pr.start).normalized());
     }
     if ((k + 1) % record_every == 0) {

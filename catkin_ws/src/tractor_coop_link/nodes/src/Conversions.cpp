@@ -95,9 +95,14 @@ tractor_state_t toLcm(const tractor_coop_msgs::TractorState& msg, bool link_lost
   s.turn_state = msg.turn_state;
   s.d1 = msg.d1;
   s.d2 = kNaN;
+  s.curvature = msg.curvature;
+  s.intended_speed = msg.intended_speed;
+  s.stop_distance = msg.stop_distance;
+  s.rollout_distance = msg.rollout_distance;
   s.flags = tractor_state_t::FLAG_AUTONOMOUS;
   if (msg.stopped) s.flags |= tractor_state_t::FLAG_STOPPED;
   if (msg.route_done) s.flags |= tractor_state_t::FLAG_ROUTE_DONE;
+  if (msg.has_prediction) s.flags |= tractor_state_t::FLAG_PREDICTION;
   if (link_lost) s.flags |= tractor_state_t::FLAG_LINK_LOST;
   return s;
 }
@@ -117,6 +122,11 @@ tractor_coop_msgs::TractorState fromLcm(const tractor_state_t& s, const std::str
   m.swath = -1;
   m.turn_state = static_cast<std::uint8_t>(std::clamp(s.turn_state, 0, 255));
   m.d1 = s.d1;
+  m.curvature = s.curvature;
+  m.has_prediction = (s.flags & tractor_state_t::FLAG_PREDICTION) != 0;
+  m.intended_speed = s.intended_speed;
+  m.stop_distance = s.stop_distance;
+  m.rollout_distance = s.rollout_distance;
   m.stopped = (s.flags & tractor_state_t::FLAG_STOPPED) != 0;
   m.route_done = (s.flags & tractor_state_t::FLAG_ROUTE_DONE) != 0;
   if (s.flags & tractor_state_t::FLAG_LINK_LOST) m.status = kLinkLostReason;
@@ -127,6 +137,12 @@ tractor_coop::TractorObservation toObservation(const tractor_coop_msgs::TractorS
   tractor_coop::TractorObservation o;
   o.pose = {m.pose.x, m.pose.y, m.pose.theta};
   o.speed = m.speed;
+  if (m.has_prediction) {  // otherwise the defaults: unknown (observed speed only, no caps, straight)
+    o.curvature = m.curvature;
+    o.intended_speed = m.intended_speed;
+    o.stop_distance = m.stop_distance;
+    o.rollout_distance = m.rollout_distance;
+  }
   o.pass_index = m.pass_index;
   o.turn_state = static_cast<tractor_coop::TurnState>(m.turn_state);
   o.route_done = m.route_done;

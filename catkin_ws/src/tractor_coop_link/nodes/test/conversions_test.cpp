@@ -122,6 +122,30 @@ TEST(LinkConversions, StateRoundTripKeepsWhatTheWireCarries) {
   EXPECT_EQ(o.speed, -0.4);
 }
 
+TEST(LinkConversions, PredictionFieldsReachTheObservationOnlyWhenFilled) {
+  tractor_coop_msgs::TractorState m;
+  m.pass_end.x = 1.0;
+  m.curvature = 0.25;
+  m.has_prediction = true;
+  m.intended_speed = -0.9;
+  m.stop_distance = 3.5;
+  m.rollout_distance = 0.75;
+  const tractor_state_t wire = tl::toLcm(m, false);
+  EXPECT_EQ(wire.flags & tractor_state_t::FLAG_PREDICTION, +tractor_state_t::FLAG_PREDICTION);
+  const tractor_coop::TractorObservation o = tl::toObservation(tl::fromLcm(wire, "rt1", "map"));
+  EXPECT_EQ(o.curvature, 0.25);
+  EXPECT_EQ(o.intended_speed, -0.9);
+  EXPECT_EQ(o.stop_distance, 3.5);
+  EXPECT_EQ(o.rollout_distance, 0.75);
+  // A sender without the fields (has_prediction false) leaves them unknown, not zero.
+  m.has_prediction = false;
+  const tractor_coop::TractorObservation u = tl::toObservation(tl::fromLcm(tl::toLcm(m, false), "rt1", "map"));
+  EXPECT_TRUE(std::isnan(u.intended_speed));
+  EXPECT_TRUE(std::isinf(u.stop_distance));
+  EXPECT_TRUE(std::isinf(u.rollout_distance));
+  EXPECT_EQ(u.curvature, 0.0);
+}
+
 TEST(LinkConversions, DiagnosticCarriesStateLatencyAndEveryDropReason) {
   tractor_coop::LinkStats s;
   s.self_id = "rt1";

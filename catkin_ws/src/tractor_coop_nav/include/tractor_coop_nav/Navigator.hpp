@@ -3,10 +3,12 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "tractor_coop_can/CanDriver.hpp"
 #include "tractor_coop_can/FrameDecoder.hpp"
+#include "tractor_coop_core/control/FollowerObservation.hpp"
 #include "tractor_coop_core/control/RouteFollower.hpp"
 #include "tractor_coop_core/coop/Observation.hpp"
 #include "tractor_coop_core/planning/Trajectory.hpp"
@@ -28,8 +30,11 @@ struct NavigatorState {
   tractor_coop::Pose2 pose;            ///< latest estimate
   double speed = 0.0;                  ///< signed, m/s, wheel-based speed from the ECU
   double curvature = 0.0;              ///< last commanded, 1/m
-  int segment_index = -1;
-  tractor_coop::TractorObservation observation;  ///< pass contract of coop/Observation.hpp
+  int segment_index = -1;             ///< segment the navigator commands (leads the vehicle by the dead time)
+  int vehicle_segment_index = -1;     ///< segment the vehicle itself is on (the observation's pass)
+  /// What the cooperation needs (coop/Observation.hpp): vehicle view and prediction fields, built by
+  /// tractor_coop::observeFollower exactly as in the batch simulator.
+  tractor_coop::TractorObservation observation;
   int swath = -1;
   tractor_coop::TurnState turn_state = tractor_coop::kWorking;
   double d1 = 0.0;
@@ -74,6 +79,10 @@ class Navigator {
   NavigatorOptions options_;
   const tractor_coop::TractorRoute& route_;
   tractor_coop::RouteFollower follower_;
+  std::vector<tractor_coop::RoutePassRef> passes_;  // pass contract per segment of route_
+  double max_speed_;                                // m/s, min of vehicle and robot speed limit
+  tractor_coop::CooperationCommand last_command_;   // last applied (speed setpoint and limit)
+  std::optional<double> ecu_curvature_;             // 1/m, ECU's estimated curvature once received
   tractor_coop::can::CanDriver& bus_;
   tractor_coop::can::FrameDecoder decoder_;
   bool have_pose_ = false;

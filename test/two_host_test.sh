@@ -85,7 +85,10 @@ export ROS_HOME=$TMP/ros ROS_LOG_DIR=$TMP/ros/log
 
 inns() {  # inns <ns> <ip> <log> cmd...: runs cmd in the namespace with that side's ROS master
   local ns=$1 ip=$2 log=$3; shift 3
-  ip netns exec "$ns" env ROS_MASTER_URI="http://$ip:11311" ROS_IP="$ip" ROS_HOSTNAME="$ip" "$@" > "$log" 2>&1 &
+  # Each "computer" has its own ROS_HOME: the two roscores on port 11311 must not share
+  # roscore-11311.pid and the log directory (a rare start-up race seen in CI).
+  ip netns exec "$ns" env ROS_MASTER_URI="http://$ip:11311" ROS_IP="$ip" ROS_HOSTNAME="$ip" \
+    ROS_HOME="$TMP/ros_$ns" ROS_LOG_DIR="$TMP/ros_$ns/log" "$@" > "$log" 2>&1 &
   PIDS+=($!)
 }
 
@@ -94,11 +97,11 @@ inns $NS2 $IP2 "$TMP/roscore2.log" roscore -p 11311
 for ns_ip in "$NS1 $IP1" "$NS2 $IP2"; do
   set -- $ns_ip
   ok=0
-  for _ in $(seq 150); do  # poll the master, up to 15 s
+  for _ in $(seq 300); do  # poll the master, up to 30 s
     if ip netns exec $1 env ROS_MASTER_URI="http://$2:11311" ROS_IP=$2 rosparam list > /dev/null 2>&1; then ok=1; break; fi
     sleep 0.1
   done
-  [ $ok -eq 1 ] || junit_error "roscore in $1 did not come up"
+  [ $ok -eq 1 ] || junit_error "roscore in $1 did not come up within 30 s: $(tail -n 5 "$TMP/roscore${1: -1}.log" | tr '\n' ' ')"
 done
 
 LINK=(_key_file:="$TMP/pair.key" _lcm_url:="$URL" _watchdog_timeout_s:=0.5 _resume_after_s:=1.0)

@@ -13,6 +13,7 @@
 #include "tractor_coop_can/LoopbackCanBus.hpp"
 #include "tractor_coop_can/SocketCanDriver.hpp"
 #include "tractor_coop_core/control/ProgressJournal.hpp"
+#include "tractor_coop_core/control/FollowerObservation.hpp"
 #include "tractor_coop_msgs/CoopCommand.h"
 #include "tractor_coop_msgs/TractorState.h"
 #include "tractor_coop_nav/Navigator.hpp"
@@ -89,6 +90,8 @@ int main(int argc, char** argv) {
       }
     }
     const std::size_t offset = progress.segment_index;  // segments of `route` before the driven part
+    // Pass contract of every segment of the whole route, for the published indices and geometry.
+    const std::vector<tractor_coop::RoutePassRef> whole_route_passes = tractor_coop::routePassTable(route);
     const tractor_coop::TractorRoute driven =
         journal ? tractor_coop::remainingRoute(route, progress.segment_index, progress.arc_length,
                                                pnh.resolveName("journal_file"))
@@ -146,13 +149,13 @@ int main(int argc, char** argv) {
       // Indices and pass geometry of the whole route (the navigator drives its resumed part).
       const std::size_t segment = static_cast<std::size_t>(s.segment_index) + offset;
       const std::size_t vsegment = static_cast<std::size_t>(s.vehicle_segment_index) + offset;
-      const tractor_coop::TractorObservation pass = tractor_coop_nav::observationAt(route, vsegment);
+      const tractor_coop::RoutePassRef& pass = whole_route_passes[vsegment];
       msg.segment_index = static_cast<int>(segment);
-      msg.pass_index = pass.pass_index;
-      msg.pass_start.x = pass.pass_start.x();
-      msg.pass_start.y = pass.pass_start.y();
-      msg.pass_end.x = pass.pass_end.x();
-      msg.pass_end.y = pass.pass_end.y();
+      msg.pass_index = pass.ordinal;
+      msg.pass_start.x = pass.start.x();
+      msg.pass_start.y = pass.start.y();
+      msg.pass_end.x = pass.end.x();
+      msg.pass_end.y = pass.end.y();
       msg.swath = route.segments[vsegment].swath;
       msg.turn_state = static_cast<std::uint8_t>(ob.turn_state);
       msg.d1 = s.d1;

@@ -22,22 +22,6 @@ void NavigatorOptions::validate() const {
   requirePositive("~robot_speed_limit", robot_speed_limit);
 }
 
-TractorObservation observationAt(const TractorRoute& route, std::size_t segment) {
-  TractorObservation o;
-  int ordinal = -1;
-  const std::size_t last = std::min(segment, route.segments.empty() ? 0 : route.segments.size() - 1);
-  for (std::size_t i = 0; i <= last && i < route.segments.size(); ++i) {
-    const Segment& seg = route.segments[i];
-    if (seg.kind == Segment::Kind::Pass && !seg.points.empty()) {
-      ++ordinal;
-      o.pass_start = {seg.points.front().x, seg.points.front().y};
-      o.pass_end = {seg.points.back().x, seg.points.back().y};
-    }
-  }
-  o.pass_index = std::max(ordinal, 0);
-  return o;
-}
-
 namespace {
 NavigatorOptions validated(const NavigatorOptions& o) {
   o.validate();

@@ -99,8 +99,4 @@ class Navigator {
   std::map<std::uint32_t, std::uint64_t> tx_pgn_;
 };
 
-/// The pass contract of TractorObservation for a route position: pass ordinal and geometry of the
-/// pass worked in segment `segment`, or of the pass a turn segment leaves.
-tractor_coop::TractorObservation observationAt(const tractor_coop::TractorRoute& route, std::size_t segment);
-
 }  // namespace tractor_coop_nav

@@ -55,31 +55,18 @@
   </include>
 
   <!-- RT1's computer: the link client (RT1 state out, the server's commands in). -->
-  <group ns="rt1">
-    <node name="link_client" pkg="tractor_coop_link" type="link_client" required="true"
-          launch-prefix="$(arg prefix) key $(arg key_file) --">
-      <param name="self_id" value="rt1"/>
-      <param name="peer_id" value="rt2"/>
-      <param name="lcm_url" value="$(arg lcm_url)"/>
-      <param name="key_file" value="$(arg key_file)"/>
-    </node>
-  </group>
-  <!-- RT2's computer: the cooperation server. Its rt2/* and rt1/* names are remapped into RT2's
-       namespace: RT1 is reached over the link only (rt1_command is the server's record of what it sent). -->
-  <group ns="rt2">
-    <node name="tractor_coop_server" pkg="tractor_coop_server" type="tractor_coop_server" required="true"
-          launch-prefix="$(arg prefix) key $(arg key_file) --">
-      <param name="scenario_file" value="$(arg out)/scenario.yaml"/>
-      <param name="self_id" value="rt2"/>
-      <param name="peer_id" value="rt1"/>
-      <param name="lcm_url" value="$(arg lcm_url)"/>
-      <param name="key_file" value="$(arg key_file)"/>
-      <remap from="rt2/state" to="state"/>
-      <remap from="rt2/coop/command" to="coop/command"/>
-      <remap from="rt1/state" to="peer/state"/>
-      <remap from="rt1/coop/command" to="rt1_command"/>
-    </node>
-  </group>
+  <include file="$(dirname)/include/sim_link_client.launch">
+    <arg name="key_file" value="$(arg key_file)"/>
+    <arg name="lcm_url" value="$(arg lcm_url)"/>
+    <arg name="prefix" value="$(arg prefix)"/>
+  </include>
+  <!-- RT2's computer: the cooperation server, reaching RT1 over the link only. -->
+  <include file="$(dirname)/include/sim_coop_server.launch">
+    <arg name="scenario" value="$(arg out)/scenario.yaml"/>
+    <arg name="key_file" value="$(arg key_file)"/>
+    <arg name="lcm_url" value="$(arg lcm_url)"/>
+    <arg name="prefix" value="$(arg prefix)"/>
+  </include>
 
   <!-- The observer (not part of either tractor): metrics, markers, bag, LCM log. -->
   <node name="metrics_recorder" pkg="tractor_coop_sim" type="metrics_recorder" required="$(arg recorder_required)" output="screen">

@@ -15,6 +15,7 @@ IP1=10.77.0.1; IP2=10.77.0.2
 URL="udpm://239.255.76.67:7667?ttl=1"
 PY=/usr/bin/python3
 export PATH=/usr/sbin:/usr/bin:/sbin:/bin:$PATH
+source "$REPO/scripts/lib/netns.sh"
 
 junit_error() {  # one failed testcase when the test cannot even start
   cat > "$OUT" <<XML
@@ -48,37 +49,14 @@ cleanup() {
     for _ in $(seq 50); do kill -0 "$pid" 2> /dev/null || break; sleep 0.1; done
     kill -KILL "$pid" 2> /dev/null
   done
-  for ns in $NS1 $NS2; do
-    for pid in $(ip netns pids $ns 2> /dev/null); do kill -KILL "$pid" 2> /dev/null; done
-    ip netns del $ns 2> /dev/null
-  done
-  ip link del $V1 2> /dev/null
+  netns_teardown $NS1 $NS2 $V1
   rm -rf "$TMP"
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
-# Leftovers of an earlier run.
-for ns in $NS1 $NS2; do
-  for pid in $(ip netns pids $ns 2> /dev/null); do kill -KILL "$pid" 2> /dev/null; done
-  ip netns del $ns 2> /dev/null
-done
-ip link del $V1 2> /dev/null
-
-set -e
-ip netns add $NS1
-ip netns add $NS2
-ip link add $V1 type veth peer name $V2
-ip link set $V1 netns $NS1
-ip link set $V2 netns $NS2
-ip -n $NS1 addr add $IP1/24 dev $V1
-ip -n $NS2 addr add $IP2/24 dev $V2
-for ns in $NS1 $NS2; do ip -n $ns link set lo up; done
-ip -n $NS1 link set $V1 up
-ip -n $NS2 link set $V2 up
-ip -n $NS1 route add 224.0.0.0/4 dev $V1
-ip -n $NS2 route add 224.0.0.0/4 dev $V2
-set +e
+# Leftovers of an earlier run are removed first (scripts/lib/netns.sh).
+netns_setup $NS1 $NS2 $V1 $V2 $IP1 $IP2 || junit_error "network namespace set-up failed"
 
 "$KEYGEN" "$TMP/pair.key" > /dev/null || junit_error "keygen failed"
 export ROS_HOME=$TMP/ros ROS_LOG_DIR=$TMP/ros/log
@@ -96,12 +74,7 @@ inns $NS1 $IP1 "$TMP/roscore1.log" roscore -p 11311
 inns $NS2 $IP2 "$TMP/roscore2.log" roscore -p 11311
 for ns_ip in "$NS1 $IP1" "$NS2 $IP2"; do
   set -- $ns_ip
-  ok=0
-  for _ in $(seq 300); do  # poll the master, up to 30 s
-    if ip netns exec $1 env ROS_MASTER_URI="http://$2:11311" ROS_IP=$2 rosparam list > /dev/null 2>&1; then ok=1; break; fi
-    sleep 0.1
-  done
-  [ $ok -eq 1 ] || junit_error "roscore in $1 did not come up within 30 s: $(tail -n 5 "$TMP/roscore${1: -1}.log" | tr '\n' ' ')"
+  netns_wait_master $1 $2 30 || junit_error "roscore in $1 did not come up within 30 s: $(tail -n 5 "$TMP/roscore${1: -1}.log" | tr '\n' ' ')"
 done
 
 LINK=(_key_file:="$TMP/pair.key" _lcm_url:="$URL" _watchdog_timeout_s:=0.5 _resume_after_s:=1.0)

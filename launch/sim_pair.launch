@@ -17,6 +17,11 @@
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>  <!-- unique port per concurrent run -->
   <arg name="key_file" default="$(arg out)/pair.key"/>  <!-- made on first use when missing -->
   <arg name="rviz" default="false"/>     <!-- false = headless -->
+  <!-- true: coop_snapshot renders config/rviz/coop.rviz offscreen (Xvfb + Mesa) into $(arg out)/snapshots:
+       by default one picture per headland turn of RT1 (mid-turn, T_F 5); not a lock-step participant
+       (it renders from its buffer of tf, states and markers, so the clock is never held). docs/visualization.md -->
+  <arg name="snapshots" default="false"/>
+  <arg name="snapshot_args" default="--on-turn --turn-tractors rt1"/>
   <arg name="record_bag" default="true"/>
   <arg name="record_lcm" default="true"/>
   <arg name="progress_file" default="$(arg out)/progress.txt"/>
@@ -24,6 +29,11 @@
   <arg name="time_limit" default="7200"/>
   <arg name="recorder_required" default="true"/>  <!-- false in rostests: the test node ends the run -->
   <arg name="prefix" default="$(dirname)/../scripts/lib/sim_node_prefix.sh"/>
+  <!-- Fault tests (docs/faults.md): the pose through a simulated receiver and gnss_input, navigators
+       respawned by roslaunch, progress journals <journal_dir>/rtN.journal ("" = none). -->
+  <arg name="gnss_receiver" default="false"/>
+  <arg name="navigator_respawn" default="false"/>
+  <arg name="journal_dir" default=""/>
 
   <param name="/use_sim_time" value="true"/>
   <!-- The run's scenario: the file with the overrides above (written while this file is parsed). -->
@@ -46,12 +56,18 @@
     <arg name="scenario" value="$(arg out)/scenario.yaml"/>
     <arg name="run_id" value="$(arg run_id)"/>
     <arg name="candump_log" value="$(arg out)/candump_rt1.log"/>
+    <arg name="gnss_receiver" value="$(arg gnss_receiver)"/>
+    <arg name="navigator_respawn" value="$(arg navigator_respawn)"/>
+    <arg name="journal_file" value="$(eval arg('journal_dir') + '/rt1.journal' if arg('journal_dir') else '')"/>
   </include>
   <include file="$(dirname)/include/sim_tractor.launch">
     <arg name="id" value="rt2"/>
     <arg name="scenario" value="$(arg out)/scenario.yaml"/>
     <arg name="run_id" value="$(arg run_id)"/>
     <arg name="candump_log" value="$(arg out)/candump_rt2.log"/>
+    <arg name="gnss_receiver" value="$(arg gnss_receiver)"/>
+    <arg name="navigator_respawn" value="$(arg navigator_respawn)"/>
+    <arg name="journal_file" value="$(eval arg('journal_dir') + '/rt2.journal' if arg('journal_dir') else '')"/>
   </include>
 
   <!-- RT1's computer: the link client (RT1 state out, the server's commands in). -->
@@ -91,4 +107,10 @@
   <node if="$(arg record_lcm)" name="lcm_logger" pkg="tractor_coop_sim" type="tractor_coop_job"
         launch-prefix="$(arg prefix) lcm-log $(arg lcm_url) $(arg out)/link.lcmlog --"/>
   <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz" args="-d $(dirname)/../config/rviz/coop.rviz"/>
+  <node if="$(arg snapshots)" name="coop_snapshot" pkg="tractor_coop_viz" type="coop_snapshot"
+        launch-prefix="xvfb-run -a -s '-screen 0 1280x1024x24'"
+        args="--config $(dirname)/../config/rviz/coop.rviz --out-dir $(arg out)/snapshots --timeout $(arg time_limit) $(arg snapshot_args)">
+    <env name="LIBGL_ALWAYS_SOFTWARE" value="1"/>
+    <remap from="safety_status" to="rt2/safety_status"/>
+  </node>
 </launch>

@@ -15,5 +15,6 @@ gnss_input:
   max_horizontal_std: 0.05       # m, reject fixes whose reported covariance is worse (RTK float: ~0.3 m)
   max_speed_kmh: 18.0            # km/h, fastest plausible motion between two fixes (tractor max 15 km/h)
   max_jump: 0.5                  # m beyond that: a jump (wrong ambiguity fix, multipath) stops the tractor
+  max_held_travel: 4.0           # m, farthest the held tractor rolls after the last good fix (stopping distance)
   imu_timeout: 0.5               # s, an older IMU orientation makes the pose degraded
   recover_epochs: 10             # good fixes in a row (1 s at 10 Hz) before steering again

@@ -21,8 +21,10 @@ catkin_package(
 )
 
 # The conversion without ROS (gtest without a roscore); links only the core and GeographicLib.
-add_library(${PROJECT_NAME} src/GnssPoseConverter.cpp)
-target_link_libraries(${PROJECT_NAME} ${catkin_LIBRARIES} ${GeographicLib_LIBRARY} Eigen3::Eigen)
+add_library(${PROJECT_NAME} src/GnssPoseConverter.cpp src/SimulatedReceiver.cpp)
+# yaml-cpp directly: the core's YamlReader is used here, and an overlay workspace sees the core only
+# through its catkin export, which does not carry the core's own link dependencies.
+target_link_libraries(${PROJECT_NAME} ${catkin_LIBRARIES} ${GeographicLib_LIBRARY} Eigen3::Eigen yaml-cpp)
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)
 
 add_executable(gnss_input nodes/gnss_input_node.cpp)
@@ -30,7 +32,13 @@ target_link_libraries(gnss_input ${PROJECT_NAME} ${catkin_LIBRARIES})
 add_dependencies(gnss_input ${catkin_EXPORTED_TARGETS})
 target_compile_options(gnss_input PRIVATE -Wall -Wextra -Werror)
 
-install(TARGETS gnss_input ${PROJECT_NAME}
+# The simulated receiver and IMU (simulation only: the stub ECU's pose as NavSatFix + Imu).
+add_executable(gnss_sim nodes/gnss_sim_node.cpp)
+target_link_libraries(gnss_sim ${PROJECT_NAME} ${catkin_LIBRARIES})
+add_dependencies(gnss_sim ${catkin_EXPORTED_TARGETS})
+target_compile_options(gnss_sim PRIVATE -Wall -Wextra -Werror)
+
+install(TARGETS gnss_input gnss_sim ${PROJECT_NAME}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -14,6 +14,7 @@
   <depend>diagnostic_updater</depend>
   <depend>geographiclib</depend>
   <depend>eigen</depend>
+  <depend>yaml-cpp</depend>
   <depend>tractor_coop_core</depend>
   <depend>tractor_coop_ros</depend>
   <test_depend>gtest</test_depend>

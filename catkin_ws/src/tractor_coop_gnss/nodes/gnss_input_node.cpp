@@ -1,13 +1,14 @@
 // gnss_input: the tractor's RTK-GNSS receiver and IMU as the navigator's pose input. NavSatFix +
 // Imu -> gnss/pose (base_link in the map frame, GnssPoseConverter); a degraded fix publishes no
-// pose (the navigator holds the tractor after its pose_timeout) and gnss/degraded = true with the
-// reason; diagnostics on /diagnostics. Parameters and topics: docs/deployment.md.
+// pose (the navigator holds the tractor after its pose_timeout), gnss/degraded = true and
+// gnss/degraded_reason says why; diagnostics on /diagnostics. Parameters and topics: docs/deployment.md.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/NavSatFix.h>
 #include <std_msgs/Bool.h>
+#include <std_msgs/String.h>
 
 #include <mutex>
 
@@ -50,7 +51,7 @@ int main(int argc, char** argv) {
     tractor_coop_gnss::GnssPoseConverter converter(options);
     std::mutex mutex;  // converter and status: subscription callbacks and the timer
     tractor_coop_gnss::PoseResult last;
-    ros::WallTime last_fix_wall;
+    ros::Time last_fix_time;  // ROS time: wall time in the field, the sim clock in simulation
     bool have_fix = false;
     bool degraded_published = false;
     bool first_degraded_message = true;
@@ -58,7 +59,18 @@ int main(int argc, char** argv) {
 
     ros::Publisher pose_pub = nh.advertise<geometry_msgs::PoseStamped>("gnss/pose", 10);
     ros::Publisher degraded_pub = nh.advertise<std_msgs::Bool>("gnss/degraded", 1, true);
+    ros::Publisher reason_pub = nh.advertise<std_msgs::String>("gnss/degraded_reason", 1, true);
+    std::string reason_published;
     const auto publishDegraded = [&](bool degraded, const std::string& reason) {
+      // The reason on every change ("" when good); the recovery count is one reason, not ten.
+      std::string why;
+      if (degraded) why = reason.rfind("recovering", 0) == 0 ? "recovering" : reason;
+      if (first_degraded_message || why != reason_published) {
+        std_msgs::String r;
+        r.data = why;
+        reason_pub.publish(r);
+        reason_published = why;
+      }
       if (!first_degraded_message && degraded == degraded_published) return;
       first_degraded_message = false;
       degraded_published = degraded;
@@ -103,7 +115,7 @@ int main(int argc, char** argv) {
           last = converter.onFix(toSample(*m));
           have_fix = true;
           ++fixes;
-          last_fix_wall = ros::WallTime::now();
+          last_fix_time = ros::Time::now();
           publishDegraded(last.degraded, last.reason);
           if (last.degraded) return;
           geometry_msgs::PoseStamped p;
@@ -119,9 +131,10 @@ int main(int argc, char** argv) {
           pose_pub.publish(p);
         });
     // A receiver that falls silent is degraded too (the navigator's own pose timeout stops it anyway).
-    ros::WallTimer watchdog = nh.createWallTimer(ros::WallDuration(fix_timeout / 2.0), [&](const ros::WallTimerEvent&) {
+    // On ROS time, so a paused sim clock is not a silent receiver.
+    ros::Timer watchdog = nh.createTimer(ros::Duration(fix_timeout / 2.0), [&](const ros::TimerEvent&) {
       std::lock_guard<std::mutex> lock(mutex);
-      if (have_fix && (ros::WallTime::now() - last_fix_wall).toSec() > fix_timeout) {
+      if (have_fix && (ros::Time::now() - last_fix_time).toSec() > fix_timeout) {
         last.degraded = true;
         last.reason = "no fix for more than " + tractor_coop::formatValue(fix_timeout) + " s";
         publishDegraded(true, last.reason);

@@ -1,5 +1,6 @@
 #include "tractor_coop_gnss/GnssPoseConverter.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "tractor_coop_core/common/Validate.hpp"
@@ -26,6 +27,7 @@ void GnssInputOptions::validate(const std::string& name) const {
   requirePositive(name + ".max_horizontal_std", max_horizontal_std);
   requirePositive(name + ".max_speed", max_speed);
   requirePositive(name + ".max_jump", max_jump);
+  requirePositive(name + ".max_held_travel", max_held_travel);
   requirePositive(name + ".imu_timeout", imu_timeout);
   if (recover_epochs < 1 || recover_epochs > 1000)
     failInput(name + ".recover_epochs", std::to_string(recover_epochs), "must be 1..1000");
@@ -35,7 +37,7 @@ GnssInputOptions GnssInputOptions::fromYaml(const tractor_coop::YamlReader& root
                                             const tractor_coop::YamlReader& tractor) {
   const tractor_coop::YamlReader r = root.child("gnss_input");
   r.rejectUnknownKeys({"datum", "map_yaw_deg", "imu_yaw_offset_deg", "min_fix_status", "max_horizontal_std",
-                       "max_speed_kmh", "max_jump", "imu_timeout", "recover_epochs"});
+                       "max_speed_kmh", "max_jump", "max_held_travel", "imu_timeout", "recover_epochs"});
   const tractor_coop::YamlReader d = r.child("datum");
   d.rejectUnknownKeys({"latitude_deg", "longitude_deg", "altitude"});
   GnssInputOptions o;
@@ -51,6 +53,7 @@ GnssInputOptions GnssInputOptions::fromYaml(const tractor_coop::YamlReader& root
   o.max_horizontal_std = requirePositive(r.name("max_horizontal_std"), r.getDouble("max_horizontal_std", o.max_horizontal_std));
   o.max_speed = requirePositive(r.name("max_speed_kmh"), r.getDouble("max_speed_kmh", o.max_speed * 3.6)) / 3.6;
   o.max_jump = requirePositive(r.name("max_jump"), r.getDouble("max_jump", o.max_jump));
+  o.max_held_travel = requirePositive(r.name("max_held_travel"), r.getDouble("max_held_travel", o.max_held_travel));
   o.imu_timeout = requirePositive(r.name("imu_timeout"), r.getDouble("imu_timeout", o.imu_timeout));
   o.recover_epochs = r.getInt("recover_epochs", o.recover_epochs);
   if (o.recover_epochs < 1 || o.recover_epochs > 1000)
@@ -132,9 +135,10 @@ PoseResult GnssPoseConverter::onFix(const FixSample& fix) {
   if (have_last_) {
     const double dt = std::max(0.0, fix.stamp - last_stamp_);
     const double moved = (out.antenna - last_antenna_).head<2>().norm();
-    const double allowed = options_.max_speed * dt + options_.max_jump;
-    // The reference stays at the last accepted fix: a jump back to it is accepted at once, an
-    // offset that persists only once the tractor could have driven there (allowed grows with dt).
+    const double allowed = std::min(options_.max_speed * dt, options_.max_held_travel) + options_.max_jump;
+    // The reference stays at the last accepted fix: a jump back to it is accepted at once. The
+    // allowance grows with dt only up to max_held_travel: while degraded the navigator holds the
+    // tractor, so an offset beyond its stopping distance stays a jump (a wrong fix), not motion.
     if (moved > allowed)
       return degrade("position jumped " + tractor_coop::formatValue(moved) + " m in " + tractor_coop::formatValue(dt) +
                      " s (allowed " + tractor_coop::formatValue(allowed) + " m)");

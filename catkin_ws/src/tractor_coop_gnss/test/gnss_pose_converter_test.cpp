@@ -5,6 +5,7 @@
 
 #include "tractor_coop_core/common/Validate.hpp"
 #include "tractor_coop_gnss/GnssPoseConverter.hpp"
+#include "tractor_coop_gnss/SimulatedReceiver.hpp"
 
 namespace tractor_coop_gnss {
 namespace {
@@ -182,6 +183,81 @@ TEST(GnssPoseConverter, JumpOfSeveralMetresDegradesMotionDoesNot) {
     if (feed(c, sense(c, base, rpy(0, 0, 0), t)).degraded) ++degraded;
   }
   EXPECT_EQ(degraded, 2);
+}
+
+TEST(GnssPoseConverter, JumpThatPersistsStaysRejectedWhileTheTractorIsHeld) {
+  // The allowance grows with dt only up to max_held_travel (4 m): a wrong fix 5 m aside that stays
+  // for 10 s is never taken for motion; the true position afterwards is accepted again.
+  GnssPoseConverter c(options());
+  double t = 0.0;
+  const Eigen::Vector3d base(2.0, 1.0, 0.0);
+  PoseResult r;
+  for (int k = 0; k < 5; ++k, t += 0.1) r = feed(c, sense(c, base, rpy(0, 0, 0), t));
+  ASSERT_FALSE(r.degraded) << r.reason;
+  int accepted = 0;
+  for (int k = 0; k < 100; ++k, t += 0.1) {
+    r = feed(c, sense(c, base + Eigen::Vector3d(0, 5.0, 0), rpy(0, 0, 0), t));
+    if (!r.degraded) ++accepted;
+  }
+  EXPECT_EQ(accepted, 0);
+  EXPECT_NE(r.reason.find("jumped"), std::string::npos) << r.reason;
+  for (int k = 0; k < 3; ++k, t += 0.1) r = feed(c, sense(c, base, rpy(0, 0, 0), t));
+  EXPECT_FALSE(r.degraded) << r.reason;
+}
+
+TEST(SimulatedReceiver, ReadingsGiveThePoseBackThroughTheConverter) {
+  for (double map_yaw_deg : {0.0, 72.0, -130.0}) {
+    GnssInputOptions o = options(map_yaw_deg);
+    o.imu_yaw_offset = 3.0 * kDeg;
+    GnssPoseConverter c(o);
+    PoseResult r;
+    for (int k = 0; k < 5; ++k) {
+      const double x = 120.0 + 0.1 * k, y = -35.0, yaw = 2.5;
+      const ReceiverReading s = simulateReceiver(c, x, y, yaw, 0.1 * k, 0.02, ReceiverFault{});
+      c.onImu(s.imu);
+      r = c.onFix(s.fix);
+      EXPECT_EQ(s.fix.status, 2);
+      EXPECT_NEAR(std::sqrt(s.fix.variance_east), 0.02, 1e-12);
+      if (k < 2) continue;  // recovering at start
+      ASSERT_FALSE(r.degraded) << r.reason;
+      EXPECT_NEAR(r.position.x(), x, 1e-6);
+      EXPECT_NEAR(r.position.y(), y, 1e-6);
+      EXPECT_NEAR(r.position.z(), 0.0, 1e-6);
+      EXPECT_NEAR(std::remainder(r.yaw - yaw, 2.0 * M_PI), 0.0, 1e-9);
+    }
+  }
+}
+
+TEST(SimulatedReceiver, FaultsAreWhatTheConverterRejects) {
+  GnssPoseConverter c(options(72.0));
+  PoseResult r;
+  double t = 0.0;
+  for (int k = 0; k < 5; ++k, t += 0.1) {
+    const ReceiverReading s = simulateReceiver(c, 10.0, 5.0, 0.3, t, 0.02, ReceiverFault{});
+    c.onImu(s.imu);
+    r = c.onFix(s.fix);
+  }
+  ASSERT_FALSE(r.degraded) << r.reason;
+  ReceiverFault lost;
+  lost.fix_status = 0;
+  ReceiverReading s = simulateReceiver(c, 10.0, 5.0, 0.3, t, 0.02, lost);
+  c.onImu(s.imu);
+  r = c.onFix(s.fix);
+  EXPECT_TRUE(r.degraded);
+  EXPECT_NE(r.reason.find("RTK fix lost"), std::string::npos) << r.reason;
+  ReceiverFault jump;
+  jump.offset = Eigen::Vector3d(0.0, 5.0, 0.0);
+  s = simulateReceiver(c, 10.0, 5.0, 0.3, t + 0.1, 0.02, jump);
+  c.onImu(s.imu);
+  r = c.onFix(s.fix);
+  EXPECT_TRUE(r.degraded);
+  EXPECT_NE(r.reason.find("jumped"), std::string::npos) << r.reason;
+  // The antenna moved by exactly the offset.
+  EXPECT_NEAR((c.toMap(s.fix.latitude_deg, s.fix.longitude_deg, s.fix.altitude) -
+               (Eigen::Vector3d(10.0, 5.0, 0.0) + Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) *
+                                                     c.options().antenna_offset))
+                  .norm(),
+              5.0, 1e-6);
 }
 
 TEST(GnssPoseConverter, PoorCovarianceOrStaleImuDegrades) {

@@ -34,6 +34,11 @@ struct GnssInputOptions {
   /// max_jump is a jump (a wrong RTK ambiguity fix, multipath), not motion.
   double max_speed = 5.0;
   double max_jump = 0.5;  ///< m
+  /// Farthest the tractor can travel after the last accepted fix while the pose is degraded, m: the
+  /// navigator holds it then, so this is its stopping distance (dead time included). Caps the
+  /// max_speed * dt allowance, so an offset that persists (a wrong fix that stays) is never
+  /// mistaken for motion, however long the degradation lasts.
+  double max_held_travel = 4.0;
   double imu_timeout = 0.5;   ///< s, older IMU orientation makes the pose degraded
   int recover_epochs = 5;     ///< consecutive good fixes needed (at start, after a degradation) to steer again
 

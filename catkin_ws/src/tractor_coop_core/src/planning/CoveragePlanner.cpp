@@ -25,7 +25,25 @@ std::string turnChoiceName(PlanOptions::TurnChoice c) {
   return "auto";
 }
 
+std::string formationSideName(PlanOptions::FormationSide s) {
+  return s == PlanOptions::FormationSide::Fixed ? "fixed" : "inner";
+}
+
 Pose2 poseOf(const TrajectoryPoint& p) { return {p.x, p.y, p.yaw}; }
+
+// 1 when RT1 takes the high-y swath (2p + 1) of the i-th pass of the order, 0 for the low-y one.
+int rt1SideOffset(const std::vector<int>& passes, std::size_t i, PlanOptions::FormationSide side) {
+  if (side == PlanOptions::FormationSide::Fixed || passes.size() < 2) return 1;
+  // Inner: towards the pass it turns to, so RT1 leaves on the inside of the turn (with jumps that
+  // alternate in direction, as in skip orders, it then also arrives on the inside).
+  if (i + 1 < passes.size()) return passes[i + 1] > passes[i] ? 1 : 0;
+  // The last pass has no next one: towards the one it came from (the last turn inside as well),
+  // unless the last jump continues the one before (adjacent order): then the previous pass's side,
+  // since inside on both ends would make RT1's last turn a single swath wide.
+  const bool continues = i >= 2 && (passes[i] > passes[i - 1]) == (passes[i - 1] > passes[i - 2]);
+  if (continues) return rt1SideOffset(passes, i - 1, side);
+  return passes[i - 1] > passes[i] ? 1 : 0;
+}
 
 Plan plan(const Field& field, const PlanOptions& options, bool formation) {
   options.validate();
@@ -51,12 +69,12 @@ Plan plan(const Field& field, const PlanOptions& options, bool formation) {
   double worstSide = 0.0;
   std::string worstSideText;
   for (std::size_t r = 0; r < ids.size(); ++r) {
-    // RT1 keeps the high-y swath of every formation pass, RT2 the low-y one (docs/planning.md).
-    const int sideOffset = (formation && r == 0) ? 1 : 0;
     TractorRoute route;
     route.tractor_id = ids[r];
     for (std::size_t i = 0; i < p.order.passes.size(); ++i) {
-      const int swath = formation ? 2 * p.order.passes[i] + sideOffset : p.order.passes[i];
+      // RT1 on the swath the side rule gives (docs/planning.md), RT2 on the other one.
+      const int rt1Offset = rt1SideOffset(p.order.passes, i, options.formation_side);
+      const int swath = formation ? 2 * p.order.passes[i] + (r == 0 ? rt1Offset : 1 - rt1Offset) : p.order.passes[i];
       const Swath& sw = swaths[swath];
       const bool forward = (i % 2 == 0);  // passes alternate, so every turn is at a pass's far end
       Segment pass;
@@ -190,7 +208,7 @@ TurnOptions PlanOptions::turnOptions() const {
 PlanOptions PlanOptions::fromYaml(const YamlReader& r) {
   r.rejectUnknownKeys({"order", "skip", "turn_type", "min_turn_radius", "work_speed_kmh", "turn_speed_kmh", "lead_in",
                        "settle", "back_up", "longitudinal_spacing", "pass_point_spacing", "turn_point_spacing",
-                       "boundary_margin", "max_side_overshoot", "require_turns_inside"});
+                       "boundary_margin", "max_side_overshoot", "require_turns_inside", "formation_side"});
   PlanOptions o;
   const std::string order = r.getString("order", orderName(o.order));
   if (order == "adjacent") {
@@ -210,6 +228,14 @@ PlanOptions PlanOptions::fromYaml(const YamlReader& r) {
     o.turn_type = TurnChoice::Forward;
   } else {
     failInput(r.name("turn_type"), turn, "must be auto, u_turn or forward");
+  }
+  const std::string side = r.getString("formation_side", formationSideName(o.formation_side));
+  if (side == "fixed") {
+    o.formation_side = FormationSide::Fixed;
+  } else if (side == "inner") {
+    o.formation_side = FormationSide::Inner;
+  } else {
+    failInput(r.name("formation_side"), side, "must be fixed or inner");
   }
   o.min_turn_radius = r.getDouble("min_turn_radius", o.min_turn_radius);
   o.work_speed_kmh = r.getDouble("work_speed_kmh", o.work_speed_kmh);
@@ -232,6 +258,7 @@ YAML::Node PlanOptions::toYaml() const {
   n["order"] = orderName(order);
   n["skip"] = skip;
   n["turn_type"] = turnChoiceName(turn_type);
+  n["formation_side"] = formationSideName(formation_side);
   n["min_turn_radius"] = numText(min_turn_radius);
   n["work_speed_kmh"] = numText(work_speed_kmh);
   n["turn_speed_kmh"] = numText(turn_speed_kmh);

@@ -7,19 +7,12 @@
 
 #include "tractor_coop_core/common/Validate.hpp"
 #include "tractor_coop_core/planning/CoveragePlanner.hpp"
+#include "tractor_coop_core/testing/ErrorOf.hpp"
 
 using namespace tractor_coop;
+using tractor_coop::test_support::errorOf;
 
 namespace {
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InvalidInput& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
 
 const Field kPaper = Field::rectangle(100.0, 12, 2.2, 7.0);
 
@@ -149,6 +142,78 @@ TEST(CoveragePlanner, PaperFormationSkipOneTurnsForwardOnly) {
     }
   }
   expectTurnsInsideField(p);
+}
+
+// Every swath exactly once over both routes of a formation plan.
+void expectEverySwathOnce(const Plan& p) {
+  std::vector<int> count(p.field.swaths().size(), 0);
+  for (const auto& r : p.routes)
+    for (int s : passSwaths(r)) ++count.at(static_cast<std::size_t>(s));
+  for (std::size_t s = 0; s < count.size(); ++s) EXPECT_EQ(count[s], 1) << "swath " << s;
+}
+
+TEST(CoveragePlanner, InnerSideSkipOnePutsRt1InsideEveryTurn) {
+  PlanOptions o = skipOptions(1);
+  o.formation_side = PlanOptions::FormationSide::Inner;
+  const Plan p = planFormation(kPaper, o);
+  EXPECT_EQ(p.order.passes, (std::vector<int>{0, 3, 1, 4, 2, 5}));
+  // Towards the next pass: high-y before a +y jump, low-y before a -y jump; the last pass towards 2.
+  EXPECT_EQ(passSwaths(p.route("rt1")), (std::vector<int>{1, 6, 3, 8, 5, 10}));
+  EXPECT_EQ(passSwaths(p.route("rt2")), (std::vector<int>{0, 7, 2, 9, 4, 11}));
+  expectEverySwathOnce(p);
+  for (const auto& r : p.routes) expectWellFormed(r, o.turnSpeed(), o.workSpeed());
+  // RT1 one swath narrower than the jump (5 or 3 swaths), RT2 one wider (7 or 5): RT2's loop
+  // encloses RT1's. The 3-swath turn (6.6 m < 2r) is the reversing 9-state turn.
+  ASSERT_EQ(p.turns.size(), 10u);
+  for (std::size_t i = 0; i < 5; ++i) {
+    const TurnSummary& t1 = p.turns[i];
+    const TurnSummary& t2 = p.turns[i + 5];
+    ASSERT_EQ(t1.tractor_id, "rt1");
+    ASSERT_EQ(t2.tractor_id, "rt2");
+    EXPECT_NEAR(std::abs(t1.spacing), i % 2 == 0 ? 11.0 : 6.6, 1e-9) << i;
+    EXPECT_NEAR(std::abs(t2.spacing), i % 2 == 0 ? 15.4 : 11.0, 1e-9) << i;
+    EXPECT_EQ(t1.type, i % 2 == 0 ? TurnType::Forward : TurnType::UTurn9) << i;
+    EXPECT_EQ(t2.type, TurnType::Forward) << i;
+  }
+  expectTurnsInsideField(p);
+}
+
+TEST(CoveragePlanner, InnerSideSkipTwoIsForwardOnlyAndAdjacentUnchanged) {
+  PlanOptions o = skipOptions(2);
+  o.formation_side = PlanOptions::FormationSide::Inner;
+  const Plan p = planFormation(Field::rectangle(100.0, 16, 2.2, 7.0), o);
+  EXPECT_EQ(p.order.passes, (std::vector<int>{0, 4, 1, 5, 2, 6, 3, 7}));
+  EXPECT_EQ(passSwaths(p.route("rt1")), (std::vector<int>{1, 8, 3, 10, 5, 12, 7, 14}));
+  expectEverySwathOnce(p);
+  for (const auto& r : p.routes) expectWellFormed(r, o.turnSpeed(), o.workSpeed());
+  for (const auto& t : p.turns) {
+    EXPECT_EQ(t.type, TurnType::Forward);
+    const double w = std::abs(t.spacing);
+    if (t.tractor_id == "rt1") {
+      EXPECT_TRUE(std::abs(w - 15.4) < 1e-9 || std::abs(w - 11.0) < 1e-9) << w;
+    } else {
+      EXPECT_TRUE(std::abs(w - 19.8) < 1e-9 || std::abs(w - 15.4) < 1e-9) << w;
+    }
+  }
+  expectTurnsInsideField(p);
+
+  // The adjacent order has no inside on both ends of a turn: Inner plans it exactly as Fixed.
+  PlanOptions a;
+  a.formation_side = PlanOptions::FormationSide::Inner;
+  const Plan inner = planFormation(kPaper, a);
+  const Plan fixed = planFormation(kPaper, PlanOptions{});
+  EXPECT_EQ(passSwaths(inner.route("rt1")), passSwaths(fixed.route("rt1")));
+  EXPECT_EQ(passSwaths(inner.route("rt2")), passSwaths(fixed.route("rt2")));
+}
+
+TEST(CoveragePlanner, FormationSideFromYaml) {
+  EXPECT_EQ(PlanOptions::fromYaml(YamlReader(YAML::Load("{}"), "planner")).formation_side,
+            PlanOptions::FormationSide::Fixed);
+  const PlanOptions o = PlanOptions::fromYaml(YamlReader(YAML::Load("{formation_side: inner}"), "planner"));
+  EXPECT_EQ(o.formation_side, PlanOptions::FormationSide::Inner);
+  EXPECT_EQ(PlanOptions::fromYaml(YamlReader(o.toYaml(), "planner")).formation_side, PlanOptions::FormationSide::Inner);
+  EXPECT_EQ(errorOf([] { PlanOptions::fromYaml(YamlReader(YAML::Load("{formation_side: left}"), "planner")); }),
+            "planner.formation_side = left: must be fixed or inner");
 }
 
 TEST(CoveragePlanner, SingleTractorCoversEverySwathOnce) {

@@ -17,9 +17,16 @@ namespace tractor_coop {
 struct PlanOptions {
   enum class Order { Adjacent, Skip };  ///< adjacentOrder or skipOrder(n, skip)
   enum class TurnChoice { Auto, UTurn9, Forward };  ///< Auto: autoTurnType per turn
+  /// Which swath of a formation pass RT1 takes (docs/planning.md, "The side rule"). Fixed: the
+  /// high-y one on every pass. Inner: the side towards the next pass (the last pass: towards the
+  /// previous one where the jumps alternate), so in skip orders RT1 is on the inside of every turn,
+  /// its turns one swath narrower than the jump and RT2's one swath wider; the adjacent order plans
+  /// as with Fixed.
+  enum class FormationSide { Fixed, Inner };
   Order order = Order::Adjacent;
   int skip = 1;                        ///< passes skipped per turn for Order::Skip (k of skip-k)
   TurnChoice turn_type = TurnChoice::Auto;  ///< Auto: Forward where |w| >= 2r, else UTurn9
+  FormationSide formation_side = FormationSide::Fixed;  ///< RT1's swath of each formation pass
   double min_turn_radius = 4.0;        ///< m
   double work_speed_kmh = 3.0;         ///< on the passes (paper: 3.0 km/h rotary tillage)
   double turn_speed_kmh = 1.66;        ///< in the headland
@@ -81,9 +88,8 @@ struct Plan {
 };
 
 /// Two-tractor leader-follower plan (paper Section 3): each formation pass works two adjacent
-/// swaths, RT1 on the high-y one (the side the formation advances to), RT2 beside it, starting
-/// options.longitudinal_spacing behind. The side is the same for every pass, also in skip
-/// orders, so both tractors' turns have the pass jump's width (docs/planning.md explains why).
+/// swaths, RT1 on one (options.formation_side: the high-y one, or the inside of the turns), RT2
+/// beside it, starting options.longitudinal_spacing behind (docs/planning.md, "The side rule").
 /// Needs an even number of swaths. Throws InvalidInput when a turn leaves the field and
 /// require_turns_inside is set, naming the headland depth it needs.
 Plan planFormation(const Field& field, const PlanOptions& options);

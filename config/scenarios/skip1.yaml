@@ -1,12 +1,17 @@
 # Turn speed 1.9 km/h (calibrated): RT1's adjacent 9-state turn then lasts about 53 s in closed
 # loop, cusps and dead time included (paper: 52.3 s). See docs/reproduction.md.
 # Paper, "Skip path turn simulation", skipping 1 path (Fig. 12, 13b, Table 1 second row):
-# forward-only turns over 8.8 m. Paper: waits RT1 17.6 s, RT2 16.2 s; min zone distance 0.76 m.
+# turns over 8.8 m and 13.2 m, C->D forward. Paper: waits RT1 17.6 s, RT2 16.2 s; min zone distance 0.76 m.
 name: skip1
-description: skip-1 pass order (forward turns), rectangle safety model
+description: skip-1 pass order (nine-step turns, C->D forward), rectangle safety model
 mode: formation
 field: fields/paper.yaml
-planner: {order: skip, skip: 1, turn_speed_kmh: 1.9}
+# Turn: the paper's one nine-step turn for every w (Fig. 4): with w >= 2r only C->D is forward
+# (T_F 4), T_F 6-8 (settle to F, back to E, re-initialise) stay, as in its deadlock text (T_F 7).
+# Side: fixed (RT1 high-y): the only rule that keeps both tractors' turns >= 8 m wide in skip 1
+# on 6 paths, as the paper says its skip turns were; `inner` gives RT1 a reversing 6.6 m turn
+# (docs/reproduction.md has both measured).
+planner: {order: skip, skip: 1, turn_speed_kmh: 1.9, turn_type: u_turn, formation_side: fixed}
 baseline_planner: {order: adjacent, require_turns_inside: false}  # baseline = single.yaml: adjacent swaths; its first U-turn reaches 0.7 m beyond the side edge
 tractors: {rt1: tractors/rt1.yaml, rt2: tractors/rt2.yaml}
 formation: {set_spacing: 12.0}

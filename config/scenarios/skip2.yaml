@@ -1,14 +1,19 @@
 # Turn speed 1.9 km/h (calibrated): RT1's adjacent 9-state turn then lasts about 53 s in closed
 # loop, cusps and dead time included (paper: 52.3 s). See docs/reproduction.md.
-# Paper, skipping 2 paths (Fig. 11, 13a, Table 1 third row): forward turns over 13.2 m and
-# 17.6 m. 6 formation passes admit no skip-2 order (jumps >= 3 passes both ways need
+# Paper, skipping 2 paths (Fig. 11, 13a, Table 1 third row): turns over 13.2 m and 17.6 m,
+# C->D forward. 6 formation passes admit no skip-2 order (jumps >= 3 passes both ways need
 # Eq. 15: m n + 1 passes, m = 7), so this field has 8 (16 swaths).
 # Paper: waits RT1 12.4 s, RT2 11.2 s; min robot distance 7.8 m, min zone distance 1.62 m.
 name: skip2
-description: skip-2 pass order (forward turns), rectangle safety model
+description: skip-2 pass order (nine-step turns, C->D forward), rectangle safety model
 mode: formation
 field: {type: rectangle, row_length: 100.0, swaths: 16, swath_width: 2.2, headland_depth: 7.0}
-planner: {order: skip, skip: 2, turn_speed_kmh: 1.9}
+# Turn: the paper's one nine-step turn for every w (Fig. 4): with w >= 2r only C->D is forward
+# (T_F 4), T_F 6-8 (settle to F, back to E, re-initialise) stay, as in its deadlock text (T_F 7).
+# Side: fixed (RT1 high-y): the only rule that keeps both tractors' turns >= 8 m wide in skip 1
+# on 6 paths, as the paper says its skip turns were; `inner` gives RT1 a reversing 6.6 m turn
+# (docs/reproduction.md has both measured).
+planner: {order: skip, skip: 2, turn_speed_kmh: 1.9, turn_type: u_turn, formation_side: fixed}
 baseline_planner: {order: adjacent, require_turns_inside: false}  # baseline = single.yaml: adjacent swaths; its first U-turn reaches 0.7 m beyond the side edge
 tractors: {rt1: tractors/rt1.yaml, rt2: tractors/rt2.yaml}
 formation: {set_spacing: 12.0}

@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# Fault test (issue 9): link loss and return during a headland turn, two tractor computers, full
+# stack. Network namespaces tcoop_job1 (RT1) and tcoop_job2 (RT2) joined by a veth pair
+# (scripts/lib/netns.sh), a roscore in each, and in each one tractor's half of the stack on its own
+# lock-step sim clock at the same fixed rate (launch/sim_host_rt1.launch: stub ECU, navigator,
+# link_client; launch/sim_host_rt2.launch: stub ECU, navigator, cooperation server); the link is
+# LCM over the veth (ttl=1). The job is config/scenarios/test_short_pair.yaml. An agent in each
+# namespace (two_host_job_check.py agent) records that host's ground truth, states, commands and
+# link state with CLOCK_MONOTONIC times (the same in every namespace); the checker outside waits
+# until both tractors are in the headland turn, takes the veth down for ~3 s, asserts both stop
+# (true speed 0) within the derived bound and stay stopped, takes it up, asserts both resume and
+# the job completes, then merges both hosts' samples on the monotonic clock and runs the core's
+# RunRecorder over them (tractor_coop_job record): no collision, every swath once. Needs root.
+# Usage: two_host_job_test.sh <junit.xml>   (rate: $TCOOP_TWO_HOST_RATE, default 4)
+set -u
+OUT=$(realpath -m "${1:-/tmp/two_host_job_test.xml}")
+HERE=$(cd "$(dirname "$0")" && pwd)
+REPO=$(cd "$HERE/.." && pwd)
+NS1=tcoop_job1; NS2=tcoop_job2; V1=tcoop_jv1; V2=tcoop_jv2
+IP1=10.78.0.1; IP2=10.78.0.2
+URL="udpm://239.255.76.67:7667?ttl=1"  # each namespace has its own network: no clash with other runs
+RATE=${TCOOP_TWO_HOST_RATE:-4}
+PY=/usr/bin/python3
+export PATH=/usr/sbin:/usr/bin:/sbin:/bin:$PATH
+source "$REPO/scripts/lib/netns.sh"
+
+junit_error() {  # one failed testcase when the test cannot even start
+  cat > "$OUT" <<XML
+<?xml version="1.0" encoding="utf-8"?>
+<testsuite name="two_host_job_test" tests="1" failures="1" errors="0" skipped="0">
+  <testcase classname="two_host_job_test" name="setup"><failure message="$1">$1</failure></testcase>
+</testsuite>
+XML
+  echo "two_host_job_test: $1" >&2
+  exit 1
+}
+
+# ROS environment: inherited from scripts/test, else $TCOOP_WS's or the repo's devel space.
+if ! rospack find tractor_coop_sim > /dev/null 2>&1; then
+  for ws in "${TCOOP_WS:-}" "$REPO/catkin_ws"; do
+    [ -n "$ws" ] && [ -f "$ws/devel/setup.bash" ] && { set +u; source "$ws/devel/setup.bash"; set -u; break; }
+  done
+fi
+rospack find tractor_coop_sim > /dev/null 2>&1 || junit_error "tractor_coop_sim not found: build and source the workspace"
+[ "$(id -u)" -eq 0 ] || junit_error "needs root for ip netns"
+KEYGEN=$(catkin_find --first-only --libexec tractor_coop_link tractor_coop_keygen 2> /dev/null)
+JOB=$(catkin_find --first-only --libexec tractor_coop_sim tractor_coop_job 2> /dev/null)
+[ -x "$KEYGEN" ] || junit_error "tractor_coop_keygen not built"
+{ [ -x "$JOB" ] && "$JOB" --help | grep -q "record FILE"; } || junit_error "tractor_coop_job with 'record' not built"
+$PY -c "import rospy, geometry_msgs.msg, tractor_coop_msgs.msg" 2> /dev/null ||
+  junit_error "python3 ROS modules missing (tractor_coop_msgs)"
+
+TMP=$(mktemp -d /tmp/tcoop_two_host_job.XXXXXX)
+PIDS=()
+cleanup() {
+  for pid in "${PIDS[@]}"; do kill -INT "$pid" 2> /dev/null; done
+  for pid in "${PIDS[@]}"; do
+    for _ in $(seq 50); do kill -0 "$pid" 2> /dev/null || break; sleep 0.1; done
+    kill -KILL "$pid" 2> /dev/null
+  done
+  netns_teardown $NS1 $NS2 $V1
+  [ "${KEEP_TMP:-0}" = 1 ] || rm -rf "$TMP"
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+netns_setup $NS1 $NS2 $V1 $V2 $IP1 $IP2 || junit_error "network namespace set-up failed"
+"$KEYGEN" "$TMP/pair.key" > /dev/null || junit_error "keygen failed"
+
+inns() {  # inns <ns> <ip> <log> cmd...: runs cmd in the namespace with that host's ROS master
+  local ns=$1 ip=$2 log=$3; shift 3
+  # Each "computer" has its own ROS_HOME (the two roscores on port 11311 must not share a pid file).
+  ip netns exec "$ns" env ROS_MASTER_URI="http://$ip:11311" ROS_IP="$ip" ROS_HOSTNAME="$ip" \
+    ROS_HOME="$TMP/ros_$ns" ROS_LOG_DIR="$TMP/ros_$ns/log" "$@" > "$log" 2>&1 &
+  PIDS+=($!)
+}
+
+# Everything starts at once (start-up is most of the wall time on a loaded machine): a roscore per
+# host (roslaunch --wait needs the /run_id a roscore sets: a bare rosmaster leaves it waiting), the
+# agents (rospy waits for its master), and the two hosts (roslaunch --wait). Nothing moves before the link is healthy, i.e. before both hosts are up, so the
+# agents see the whole job. The loopback CAN buses are unix sockets in one directory of the shared
+# file system: the run id makes their names unique.
+inns $NS1 $IP1 "$TMP/roscore_rt1.log" roscore -p 11311
+inns $NS2 $IP2 "$TMP/roscore_rt2.log" roscore -p 11311
+inns $NS1 $IP1 "$TMP/agent_rt1.log" $PY "$HERE/two_host_job_check.py" agent rt1 "$TMP/events_rt1.jsonl"
+inns $NS2 $IP2 "$TMP/agent_rt2.log" $PY "$HERE/two_host_job_check.py" agent rt2 "$TMP/events_rt2.jsonl"
+for id in rt1 rt2; do
+  if [ $id = rt1 ]; then ns=$NS1; ip=$IP1; else ns=$NS2; ip=$IP2; fi
+  mkdir -p "$TMP/$id"
+  inns $ns $ip "$TMP/roslaunch_$id.log" roslaunch --wait "$REPO/launch/sim_host_$id.launch" \
+    scenario:="$REPO/config/scenarios/test_short_pair.yaml" out:="$TMP/$id" rate:="$RATE" \
+    run_id:="job$$" lcm_url:="$URL" key_file:="$TMP/pair.key"
+done
+netns_wait_master $NS1 $IP1 30 || junit_error "roscore in $NS1 did not come up within 30 s: $(tail -n 5 "$TMP/roscore_rt1.log" | tr '\n' ' ')"
+netns_wait_master $NS2 $IP2 30 || junit_error "roscore in $NS2 did not come up within 30 s: $(tail -n 5 "$TMP/roscore_rt2.log" | tr '\n' ' ')"
+
+$PY "$HERE/two_host_job_check.py" check --out "$OUT" --dir "$TMP" --ns1 $NS1 --ns2 $NS2 --veth1 $V1 --veth2 $V2 \
+  --rate "$RATE" --job-tool "$JOB" --scenario "$TMP/rt2/scenario.yaml" --repo "$REPO"
+rc=$?
+echo "two_host_job_test: exit $rc after ${SECONDS} s (before cleanup)"
+if [ $rc -ne 0 ]; then
+  for f in roslaunch_rt1 roslaunch_rt2 agent_rt1 agent_rt2; do echo "---- $f.log (tail)"; tail -n 25 "$TMP/$f.log"; done
+fi
+exit $rc

@@ -315,7 +315,8 @@ def check(a):
         res = subprocess.run([a.job_tool, "record", a.scenario, path, a.dir], stdout=subprocess.PIPE,
                              stderr=subprocess.STDOUT, text=True, timeout=60)
         print("tractor_coop_job record:", res.stdout.strip(), flush=True)
-        assert res.returncode == 0, "tractor_coop_job record failed: " + res.stdout
+        # 1 = a collision or an incomplete run: metrics.json says which (asserted below).
+        assert res.returncode in (0, 1), "tractor_coop_job record failed: " + res.stdout
         m = json.load(open(os.path.join(a.dir, "metrics.json")))
         for k in ("min_zone_distance", "min_zone_distance_both_moving", "min_antenna_distance", "total_time"):
             figures[k] = m[k]

@@ -4,7 +4,8 @@
 // the stub ECU (_start_x:=... _start_y:=... _start_yaw:=...); `record FILE SAMPLES.csv OUT_DIR` runs
 // the core RunRecorder over samples recorded outside the ROS graph (e.g. merged from two hosts'
 // roscores, test/two_host_job_test.sh) and writes OUT_DIR/metrics.json and timeseries.csv.
-// Exit 0 ok, 2 bad usage or input.
+// Exit 0 ok, 1 a recorded run that collided or ended before every route was done (as
+// tractor_coop_batch), 2 bad usage or input.
 #include <cstdio>
 #include <exception>
 #include <fstream>
@@ -87,7 +88,7 @@ int record(const std::string& file, const std::string& samples, const std::strin
   std::cout << rows << " samples, " << recorder.passesDone() << "/" << recorder.passesTotal() << " passes, collision "
             << (m.collision ? "yes" : "no") << ", coverage " << (m.coverage_ok ? "ok" : "NOT ok") << ", min zone distance "
             << m.min_zone_distance << " m\n";
-  return 0;
+  return m.collision || !m.failure.empty() ? 1 : 0;
 }
 
 int usage(std::ostream& out, int rc) {

@@ -2,20 +2,11 @@
 #include <ros/ros.h>
 
 #include "tractor_coop_ros/Params.hpp"
+#include "tractor_coop_core/testing/ErrorOf.hpp"
 
 using tractor_coop::InvalidInput;
 using namespace tractor_coop_ros;
-
-namespace {
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InvalidInput& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
-}  // namespace
+using tractor_coop::test_support::errorOf;
 
 TEST(Params, ReadsRequiredAndOptional) {
   ros::NodeHandle pnh("~");

@@ -2,19 +2,10 @@
 
 #include "tractor_coop_core/common/Validate.hpp"
 #include "tractor_coop_core/common/YamlRead.hpp"
+#include "tractor_coop_core/testing/ErrorOf.hpp"
 
 using namespace tractor_coop;
-
-namespace {
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InvalidInput& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
-}  // namespace
+using tractor_coop::test_support::errorOf;
 
 TEST(YamlReader, NamesFullPathOnMissingAndBadValues) {
   const YamlReader root(YAML::Load("rt1: {footprint: {l_width: .nan, l_front: abc}}"), "tractors");

@@ -10,6 +10,7 @@
 #include "HandRoutes.hpp"
 #include "tractor_coop_core/common/Validate.hpp"
 #include "tractor_coop_core/common/YamlRead.hpp"
+#include "tractor_coop_core/testing/ErrorOf.hpp"
 
 // Counts heap allocations while `g_counting` is set (this test executable only). The replacement
 // pair is malloc/free by design; GCC cannot see that new and delete here are both replaced.
@@ -28,6 +29,7 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace tractor_coop;
+using tractor_coop::test_support::errorOf;
 using namespace tractor_coop::test;
 
 namespace {
@@ -39,14 +41,6 @@ struct Tractor {
 Tractor rt1() {
   const YamlReader doc = YamlReader::fromFile(std::string(TRACTOR_COOP_REPO_DIR) + "/config/tractors/rt1.yaml");
   return {VehicleParams::fromYaml(doc), GnssParams::fromYaml(doc), TrackerParams::fromYaml(doc)};
-}
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InvalidInput& e) {
-    return e.what();
-  }
-  return "<no error>";
 }
 }  // namespace
 

@@ -9,20 +9,14 @@
 #include "tractor_coop_core/control/PathTracker.hpp"
 #include "tractor_coop_core/vehicle/GnssImu.hpp"
 #include "tractor_coop_core/vehicle/VehicleParams.hpp"
+#include "tractor_coop_core/testing/ErrorOf.hpp"
 
 using namespace tractor_coop;
+using tractor_coop::test_support::errorOf;
 
 namespace {
 std::string tractorFile(const std::string& id) {
   return std::string(TRACTOR_COOP_REPO_DIR) + "/config/tractors/" + id + ".yaml";
-}
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InvalidInput& e) {
-    return e.what();
-  }
-  return "<no error>";
 }
 }  // namespace
 

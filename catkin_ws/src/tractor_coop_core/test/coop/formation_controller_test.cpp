@@ -5,19 +5,12 @@
 #include "tractor_coop_core/common/Validate.hpp"
 #include "tractor_coop_core/common/YamlRead.hpp"
 #include "tractor_coop_core/coop/FormationController.hpp"
+#include "tractor_coop_core/testing/ErrorOf.hpp"
 
 using namespace tractor_coop;
+using tractor_coop::test_support::errorOf;
 
 namespace {
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InvalidInput& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
 
 // Only the named gains; the others zero.
 FormationOptions gains(double kp, double ki, double kd, double tau = 0.0, double integral_limit = 10.0) {

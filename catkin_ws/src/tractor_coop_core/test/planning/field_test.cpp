@@ -5,19 +5,12 @@
 
 #include "tractor_coop_core/common/Validate.hpp"
 #include "tractor_coop_core/planning/Field.hpp"
+#include "tractor_coop_core/testing/ErrorOf.hpp"
 
 using namespace tractor_coop;
+using tractor_coop::test_support::errorOf;
 
 namespace {
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InvalidInput& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
 
 Field fieldFromText(const std::string& text) { return Field::fromYaml(YamlReader(YAML::Load(text), "field")); }
 

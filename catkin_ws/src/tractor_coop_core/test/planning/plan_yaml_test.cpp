@@ -6,19 +6,12 @@
 
 #include "tractor_coop_core/common/Validate.hpp"
 #include "tractor_coop_core/planning/PlanYaml.hpp"
+#include "tractor_coop_core/testing/ErrorOf.hpp"
 
 using namespace tractor_coop;
+using tractor_coop::test_support::errorOf;
 
 namespace {
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InvalidInput& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
 
 // Exact (bitwise for doubles) equality of everything a plan carries.
 void expectSamePlan(const Plan& a, const Plan& b) {

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "tractor_coop_core/common/Validate.hpp"
+#include "tractor_coop_core/testing/ErrorOf.hpp"
 #include "tractor_coop_core/safety/RectangleZone.hpp"
 
 namespace tractor_coop {
@@ -21,15 +22,7 @@ namespace safety_test {
 inline TractorFootprint rt1() { return TractorFootprint{2.3, 3.0, 2.7}; }
 inline TractorFootprint rt2() { return TractorFootprint{2.3, 3.3, 2.4}; }
 
-/// The InvalidInput message thrown by f, or "<no error>".
-inline std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InvalidInput& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
+using tractor_coop::test_support::errorOf;
 
 inline double orient(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
   return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());

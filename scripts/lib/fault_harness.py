@@ -107,7 +107,7 @@ class PairRun:
     TRACTORS = ("rt1", "rt2")
 
     def __init__(self, report, repo, name, scenario="config/scenarios/test_short_pair.yaml", launch_args=None,
-                 rate=0):
+                 rate=0, wall_limit=170.0):
         self.report = report
         self.repo = os.path.realpath(repo)
         self.name = name
@@ -118,7 +118,7 @@ class PairRun:
         self.rate = rate
         self.procs = []
         self.launch = None
-        self.lock = threading.Lock()
+        self.lock = threading.RLock()  # re-entrant: helpers lock, and wait_for conditions call them
         self.truth = {rt: [] for rt in self.TRACTORS}    # (wall, sim, x, y, yaw)
         self.states = {rt: [] for rt in self.TRACTORS}   # (wall, TractorState)
         self.ecu = {rt: [] for rt in self.TRACTORS}      # (wall, EcuStatus)
@@ -127,6 +127,20 @@ class PairRun:
         self.rosout = []                                 # (wall, node, text)
         self.extra = {}                                  # topic -> [(wall, msg)] (subscribe())
         self._rospy = None
+        self._finishing = threading.Lock()
+        # A hung test still ends (a failed case, every process stopped) and SIGTERM/SIGINT stop the stack.
+        self._guard = threading.Timer(wall_limit, self._wall_limit_hit, args=(wall_limit,))
+        self._guard.daemon = True
+        self._guard.start()
+        for sig in (signal.SIGTERM, signal.SIGINT):
+            signal.signal(sig, lambda *_: self._abort("terminated by a signal"))
+
+    def _wall_limit_hit(self, limit):
+        self._abort("test exceeded its wall time limit of %.0f s" % limit)
+
+    def _abort(self, why):
+        self.report.check("harness_abort", False, why)
+        self.finish()
 
     # --- start and stop -------------------------------------------------------------------------
 
@@ -213,6 +227,8 @@ class PairRun:
 
     def finish(self):
         """Stops every process, writes the JUnit file, keeps the logs on a failure; exits."""
+        if not self._finishing.acquire(blocking=False):
+            return  # the other thread is finishing
         for p in reversed(self.procs):
             if p.poll() is None:
                 try:

@@ -22,6 +22,7 @@
        (it renders from its buffer of tf, states and markers, so the clock is never held). docs/visualization.md -->
   <arg name="snapshots" default="false"/>
   <arg name="snapshot_args" default="--on-turn --turn-tractors rt1"/>
+  <arg name="snapshot_dir" default="$(arg out)/snapshots"/>
   <arg name="record_bag" default="true"/>
   <arg name="record_lcm" default="true"/>
   <arg name="progress_file" default="$(arg out)/progress.txt"/>
@@ -33,6 +34,7 @@
        respawned by roslaunch, progress journals <journal_dir>/rtN.journal ("" = none). -->
   <arg name="gnss_receiver" default="false"/>
   <arg name="navigator_respawn" default="false"/>
+  <arg name="navigator_respawn_delay" default="1.0"/>  <!-- s wall -->
   <arg name="journal_dir" default=""/>
 
   <param name="/use_sim_time" value="true"/>
@@ -58,6 +60,7 @@
     <arg name="candump_log" value="$(arg out)/candump_rt1.log"/>
     <arg name="gnss_receiver" value="$(arg gnss_receiver)"/>
     <arg name="navigator_respawn" value="$(arg navigator_respawn)"/>
+    <arg name="navigator_respawn_delay" value="$(arg navigator_respawn_delay)"/>
     <arg name="journal_file" value="$(eval arg('journal_dir') + '/rt1.journal' if arg('journal_dir') else '')"/>
   </include>
   <include file="$(dirname)/include/sim_tractor.launch">
@@ -67,6 +70,7 @@
     <arg name="candump_log" value="$(arg out)/candump_rt2.log"/>
     <arg name="gnss_receiver" value="$(arg gnss_receiver)"/>
     <arg name="navigator_respawn" value="$(arg navigator_respawn)"/>
+    <arg name="navigator_respawn_delay" value="$(arg navigator_respawn_delay)"/>
     <arg name="journal_file" value="$(eval arg('journal_dir') + '/rt2.journal' if arg('journal_dir') else '')"/>
   </include>
 
@@ -109,7 +113,7 @@
   <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz" args="-d $(dirname)/../config/rviz/coop.rviz"/>
   <node if="$(arg snapshots)" name="coop_snapshot" pkg="tractor_coop_viz" type="coop_snapshot"
         launch-prefix="xvfb-run -a -s '-screen 0 1280x1024x24'"
-        args="--config $(dirname)/../config/rviz/coop.rviz --out-dir $(arg out)/snapshots --timeout $(arg time_limit) $(arg snapshot_args)">
+        args="--config $(dirname)/../config/rviz/coop.rviz --out-dir $(arg snapshot_dir) --timeout $(arg time_limit) $(arg snapshot_args)">
     <env name="LIBGL_ALWAYS_SOFTWARE" value="1"/>
     <remap from="safety_status" to="rt2/safety_status"/>
   </node>

@@ -20,6 +20,8 @@
   <arg name="gnss_receiver" default="false"/>  <!-- true: the pose through NavSatFix/Imu and gnss_input -->
   <arg name="datum_file" default="$(dirname)/../../config/field/datum.yaml"/>
   <arg name="navigator_respawn" default="false"/>
+  <!-- s wall before the restart; longer than sim_clock's silence_timeout lets sim time run without it -->
+  <arg name="navigator_respawn_delay" default="1.0"/>
   <arg name="journal_file" default=""/>     <!-- navigator's ~journal_file; "" = none -->
 
   <group ns="$(arg id)">
@@ -44,7 +46,7 @@
       </node>
     </group>
     <node name="navigator" pkg="tractor_coop_nav" type="navigator" required="$(eval not navigator_respawn)"
-          respawn="$(arg navigator_respawn)" respawn_delay="1.0" output="screen">
+          respawn="$(arg navigator_respawn)" respawn_delay="$(arg navigator_respawn_delay)" output="screen">
       <param name="tractor_id" value="$(arg id)"/>
       <param name="scenario_file" value="$(arg scenario)"/>
       <param name="can_driver" value="loopback"/>

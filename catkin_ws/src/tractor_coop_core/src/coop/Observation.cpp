@@ -6,7 +6,22 @@
 
 namespace tractor_coop {
 
+namespace {
+
+// The checks below without building any name string: validate() runs twice per cooperation cycle,
+// and the names (heap strings) cost more than the checks. True when validate() would not throw.
+bool allValid(const TractorObservation& o) {
+  return std::isfinite(o.pose.x) && std::isfinite(o.pose.y) && std::isfinite(o.pose.yaw) && std::isfinite(o.speed) &&
+         (std::isnan(o.intended_speed) || std::isfinite(o.intended_speed)) && std::isfinite(o.curvature) &&
+         o.stop_distance >= 0.0 && o.rollout_distance >= 0.0 && o.pass_index >= 0 && o.turn_state >= 0 &&
+         o.turn_state <= 9 && std::isfinite(o.pass_start.x()) && std::isfinite(o.pass_start.y()) &&
+         std::isfinite(o.pass_end.x()) && std::isfinite(o.pass_end.y()) && (o.pass_end - o.pass_start).norm() >= 1e-3;
+}
+
+}  // namespace
+
 void TractorObservation::validate(const std::string& name) const {
+  if (allValid(*this)) return;
   requireFinite(name + ".pose.x", pose.x);
   requireFinite(name + ".pose.y", pose.y);
   requireFinite(name + ".pose.yaw", pose.yaw);

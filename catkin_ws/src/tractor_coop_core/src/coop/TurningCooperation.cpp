@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <cstdio>
 
 #include "tractor_coop_core/common/Validate.hpp"
 
@@ -20,23 +20,35 @@ void addReason(std::string& reasons, const std::string& reason) {
 // Extrapolation along the current arc (curvature k) at a signed speed (negative: reversing), for at
 // most the distance the tractor drives before its plan stops it: stop_distance in the intended
 // direction, rollout_distance (to the cusp it is still rolling to) against it.
-Pose2 extrapolate(const TractorObservation& o, double speed, double t) {
-  const bool against_intended = !std::isnan(o.intended_speed) && speed * o.intended_speed < 0.0;
-  const double cap = against_intended && std::isfinite(o.rollout_distance) ? o.rollout_distance : o.stop_distance;
-  const double s = std::clamp(speed * t, -cap, cap);
-  const double k = o.curvature;
-  const double yaw = o.pose.yaw;
-  if (std::abs(k * s) < 1e-9) return {o.pose.x + s * std::cos(yaw), o.pose.y + s * std::sin(yaw), yaw};
-  const double yaw_end = yaw + k * s;
-  return {o.pose.x + (std::sin(yaw_end) - std::sin(yaw)) / k, o.pose.y + (std::cos(yaw) - std::cos(yaw_end)) / k,
-          yaw_end};
-}
+class ArcExtrapolator {
+ public:
+  // The heading's sine and cosine once per cycle: the prediction extrapolates each tractor up to
+  // 8 times per cycle and the trigonometry was the simulator's largest cost.
+  explicit ArcExtrapolator(const TractorObservation& o) : o_(o), cos_yaw_(std::cos(o.pose.yaw)), sin_yaw_(std::sin(o.pose.yaw)) {}
 
+  Pose2 at(double speed, double t) const {
+    const bool against_intended = !std::isnan(o_.intended_speed) && speed * o_.intended_speed < 0.0;
+    const double cap = against_intended && std::isfinite(o_.rollout_distance) ? o_.rollout_distance : o_.stop_distance;
+    const double s = std::clamp(speed * t, -cap, cap);
+    const double k = o_.curvature;
+    const double yaw = o_.pose.yaw;
+    if (std::abs(k * s) < 1e-9) return {o_.pose.x + s * cos_yaw_, o_.pose.y + s * sin_yaw_, yaw};
+    const double yaw_end = yaw + k * s;
+    return {o_.pose.x + (std::sin(yaw_end) - sin_yaw_) / k, o_.pose.y + (cos_yaw_ - std::cos(yaw_end)) / k, yaw_end};
+  }
+
+ private:
+  const TractorObservation& o_;
+  double cos_yaw_;
+  double sin_yaw_;
+};
+
+// Fixed-precision text for wait reasons (3 decimals, as std::fixed with precision 3); snprintf
+// instead of a stream because the reasons are built every cycle a tractor is held.
 std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(3);
-  s << std::fixed << v;
-  return s.str();
+  char buf[64];
+  const int n = std::snprintf(buf, sizeof buf, "%.3f", v);
+  return std::string(buf, n > 0 ? std::min<std::size_t>(static_cast<std::size_t>(n), sizeof buf - 1) : 0);
 }
 
 }  // namespace
@@ -118,15 +130,21 @@ CooperationOutput TurningCooperation::step(double dt, const TractorObservation& 
   double v2[2] = {rt2.speed, rt2.speed};
   if (!std::isnan(rt1.intended_speed) && !rt1_was_stopped_) v1[1] = rt1.intended_speed;
   if (!std::isnan(rt2.intended_speed)) v2[1] = rt2.intended_speed;
+  const ArcExtrapolator ahead1(rt1), ahead2(rt2);
   if (options_.prediction_horizon > 0.0) {
     constexpr int kSamples = 4;  // t = H/4 .. H: 2.5 m of travel at 3.0 km/h over 3 s -> ~0.6 m steps
+    // A speed equal to the other candidate gives the same poses: each distinct pose once.
+    const int n1 = v1[1] == v1[0] ? 1 : 2;
+    const int n2 = v2[1] == v2[0] ? 1 : 2;
     for (int i = 1; i <= kSamples; ++i) {
       const double t = options_.prediction_horizon * i / kSamples;
-      for (double a : v1) {
-        for (double b : v2) {
+      Pose2 p1[2], p2[2];
+      for (int a = 0; a < n1; ++a) p1[a] = ahead1.at(v1[a], t);
+      for (int b = 0; b < n2; ++b) p2[b] = ahead2.at(v2[b], t);
+      for (int a = 0; a < n1; ++a) {
+        for (int b = 0; b < n2; ++b) {
           st.predicted_zone_distance =
-              std::min(st.predicted_zone_distance, zoneDistance(options_.model, extrapolate(rt1, a, t), fp1_,
-                                                                extrapolate(rt2, b, t), fp2_));
+              std::min(st.predicted_zone_distance, zoneDistance(options_.model, p1[a], fp1_, p2[b], fp2_));
         }
       }
     }
@@ -212,7 +230,7 @@ CooperationOutput TurningCooperation::step(double dt, const TractorObservation& 
       const double d2 = signedDistanceToPassEnd(rt2.pass_start, rt2.pass_end, rt2.pose.position());
       double d2_predicted = d2;
       for (double v : v2) {
-        const Pose2 ahead = extrapolate(rt2, v, options_.prediction_horizon);
+        const Pose2 ahead = ahead2.at(v, options_.prediction_horizon);
         d2_predicted = std::min(d2_predicted, signedDistanceToPassEnd(rt2.pass_start, rt2.pass_end, ahead.position()));
       }
       if (d2_predicted < options_.rt2_d2_limit) {

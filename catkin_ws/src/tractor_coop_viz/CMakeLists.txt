@@ -64,6 +64,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(${PROJECT_NAME}_ros_test test/viz_ros.test test/viz_ros_test.cpp)
   target_link_libraries(${PROJECT_NAME}_ros_test ${PROJECT_NAME})
   target_compile_options(${PROJECT_NAME}_ros_test PRIVATE -Wall -Wextra -Werror)
-  # Offscreen rviz snapshot of the demo held mid-turn, checked by colour.
-  add_rostest(test/snapshot.test DEPENDENCIES coop_snapshot coop_markers viz_demo_publisher)
+  # Offscreen rviz snapshots of the running simulation (short job), mid-turn and at a sim time, checked by colour.
+  add_rostest(test/snapshot.test DEPENDENCIES coop_snapshot coop_markers)
 endif()

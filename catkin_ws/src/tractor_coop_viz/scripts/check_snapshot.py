@@ -8,6 +8,7 @@ Exit 0 when every check passes; prints one line per check. The view mapping is t
 one (angle 0): pixel u = W/2 + (x - X) * Scale, v = H/2 - (y - Y) * Scale.
 """
 import argparse
+import collections
 import colorsys
 import json
 import math
@@ -76,8 +77,7 @@ def count_in_box(img, view, t, x_range, half_width, test):
 
 
 def outline_hits(img, view, t, fp, model):
-    """Fraction of points on the zone outline with a zone-coloured pixel within 2 px. Text markers and
-    the distance line may cover parts of it: callers accept 45 %."""
+    """Points on the zone outline with a zone-coloured pixel within 2 px, and how many were looked at."""
     pts = []
     if model == "circle":
         r = math.hypot(0.5 * fp["l_width"], max(fp["l_front"], fp["l_rear"]))
@@ -112,7 +112,7 @@ def check(png, config_dir=None, model="rectangle", sidecar=None):
     # Not blank, not all grey: enough pixels away from the dominant colour, and enough saturated ones.
     small = img.resize((img.size[0] // 4, img.size[1] // 4))
     pixels = list(small.getdata())
-    dominant = max(set(pixels), key=pixels.count)
+    dominant = collections.Counter(pixels).most_common(1)[0][0]
     off = sum(1 for p in pixels if sum(abs(a - b) for a, b in zip(p, dominant)) > 30) / len(pixels)
     saturated = sum(1 for p in pixels if max(p) - min(p) > 60) / len(pixels)
     results.append(("not blank", off > 0.05, "%.1f %% of pixels differ from the dominant colour %s" % (100 * off, dominant)))
@@ -135,7 +135,7 @@ def check(png, config_dir=None, model="rectangle", sidecar=None):
             results.append(("%s colour is local" % tid, everywhere < 0.2, "%.1f %% of the image" % (100 * everywhere)))
         hits, total = outline_hits(img, view, t, fp, model)
         frac = hits / total if total else 0.0
-        results.append(("%s zone outline" % tid, frac > 0.45, "%d of %d outline samples (%.0f %%)" % (hits, total, 100 * frac)))
+        results.append(("%s zone outline" % tid, frac > 0.85, "%d of %d outline samples (%.0f %%)" % (hits, total, 100 * frac)))
     return results
 
 

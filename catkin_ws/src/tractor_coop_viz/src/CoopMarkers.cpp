@@ -1,5 +1,7 @@
 #include "tractor_coop_viz/CoopMarkers.hpp"
 
+#include <algorithm>
+
 #include <nav_msgs/Path.h>
 
 #include "tractor_coop_ros/Conversions.hpp"
@@ -61,7 +63,16 @@ CoopMarkers::CoopMarkers(ros::NodeHandle& nh, const CoopMarkersOptions& options)
   silent_timer_ = nh.createTimer(ros::Duration(5.0), [this](const ros::TimerEvent&) { warnIfSilent(); }, /*oneshot=*/true);
 }
 
-void CoopMarkers::publish() { markers_pub_.publish(buildMarkers(inputs_, options_.style, ros::Time::now())); }
+// Stamped with the oldest of the tractors' latest states, not the publishing time: every tractor drawn
+// is at least that recent, so a viewer that picks the markers of a past instant (coop_snapshot) gets
+// what the tractors reported then, however late this node runs.
+void CoopMarkers::publish() {
+  ros::Time stamp = ros::TIME_MAX;
+  for (const auto& t : inputs_.tractors) {
+    if (t.state) stamp = std::min(stamp, t.state->header.stamp);
+  }
+  markers_pub_.publish(buildMarkers(inputs_, options_.style, stamp == ros::TIME_MAX ? ros::Time::now() : stamp));
+}
 
 void CoopMarkers::warnIfSilent() {
   for (std::size_t i = 0; i < inputs_.tractors.size(); ++i) {

@@ -71,6 +71,7 @@ void MarkerStyle::validate() const {
   tractor_coop::requirePositive("zone_warn_margin", zone_warn_margin);
   tractor_coop::requirePositive("text_height", text_height);
   tractor_coop::requirePositive("line_width", line_width);
+  tractor_coop::requirePositive("outline_z", outline_z);
   tractor_coop::parseSafetyModel(default_model, "default_model");
   if (frame_id.empty()) tractor_coop::failInput("frame_id", "\"\"", "must not be empty");
 }
@@ -236,7 +237,7 @@ std::vector<Marker> zoneMarkers(const MarkerInputs& in, const MarkerStyle& style
     o.frame_locked = true;
     o.scale.x = style.line_width;
     o.color = colour;
-    for (const auto& p : outline) o.points.push_back(point(p.x(), p.y(), 0.02));
+    for (const auto& p : outline) o.points.push_back(point(p.x(), p.y(), style.outline_z));
     out.push_back(o);
     ++id;
   }

@@ -141,6 +141,7 @@ TEST(Markers, RectangleZoneCornersAreTheSafetyModels) {
   for (int i = 0; i < 4; ++i) {
     EXPECT_NEAR(outlines[0].points[i].x, zone.corners[i].x(), 1e-9);
     EXPECT_NEAR(outlines[0].points[i].y, zone.corners[i].y(), 1e-9);
+    EXPECT_GT(outlines[0].points[i].z, 2.68);  // above RT2's 2.68 m body: not hidden under the model seen from above
   }
   EXPECT_TRUE(sameColour(outlines[0].color, tv::zoneColour(3.0, 0.5, 2.0)));
   EXPECT_EQ(inNamespace(zones, "zone_fill")[0].points.size(), 6u);  // two triangles

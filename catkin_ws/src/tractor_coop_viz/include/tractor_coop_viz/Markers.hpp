@@ -24,6 +24,9 @@ struct MarkerStyle {
   double zone_warn_margin = 2.0;  ///< m above the zone limit where the zone colour has turned fully green
   double text_height = 1.2;       ///< m, height of text markers
   double line_width = 0.2;        ///< m, trajectories, zone outlines, the distance line
+  /// m, height of the zone outlines: above the tallest tractor (2.68 m), so a top-down view shows the whole
+  /// outline over the robot model (the tiller's sides and rear edge and the body's front lie on it)
+  double outline_z = 3.0;
   std::string default_model = "rectangle";  ///< zone shape until a SafetyStatus names one
 
   /// Throws tractor_coop::InvalidInput unless sizes are positive and default_model is circle or rectangle.

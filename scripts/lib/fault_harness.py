@@ -154,7 +154,7 @@ class PairRun:
         core_log = open(os.path.join(self.tmp, "roscore.log"), "w")
         self.procs.append(subprocess.Popen(["roscore", "-p", str(port)], stdout=core_log, stderr=subprocess.STDOUT,
                                            start_new_session=True))
-        deadline = time.monotonic() + 30.0
+        deadline = time.monotonic() + 60.0  # a loaded machine (load 20) took over 30 s
         while subprocess.run(["rosparam", "list"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode:
             if time.monotonic() > deadline or self.procs[-1].poll() is not None:
                 self.report.check("setup", False, "roscore on port %d did not come up (%s)" % (port, core_log.name))

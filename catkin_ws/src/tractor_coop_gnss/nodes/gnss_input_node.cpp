@@ -116,6 +116,7 @@ int main(int argc, char** argv) {
           have_fix = true;
           ++fixes;
           last_fix_time = ros::Time::now();
+          if (last_fix_time.isZero()) last_fix_time = m->header.stamp;  // sim time not received yet
           publishDegraded(last.degraded, last.reason);
           if (last.degraded) return;
           geometry_msgs::PoseStamped p;

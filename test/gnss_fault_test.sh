@@ -1,0 +1,144 @@
+#!/usr/bin/env bash
+# Fault test (issue 9): GNSS degraded in the full two-tractor stack (launch/sim_pair.launch,
+# test_short_pair job, lock-step sim clock, one host) with the field's pose path:
+# gnss_receiver:=true puts the simulated receiver (tractor_coop_gnss gnss_sim: NavSatFix + Imu
+# around config/field/datum.yaml) and gnss_input between each ECU and its navigator.
+# On RT2, 30 % into its first pass, the receiver reports the RTK fix lost (status 0):
+# gnss/degraded is true and gnss/degraded_reason says "RTK fix lost", the navigator holds
+# ("pose estimate stale") and RT2 comes to a standstill within pose_timeout + control period +
+# dead_time + v / stop_decel + one sample; RT2 stands while the fix is lost; the fix returns: the
+# reason clears and RT2 drives again. Then the antenna position jumps 5 m sideways and stays there:
+# rejected ("jumped"), RT2 stops and stands (the jump is never taken for motion); the jump goes
+# away: RT2 recovers. The job completes with no collision and every swath covered once.
+# Prints the measured stop times. Usage: gnss_fault_test.sh <junit.xml>
+set -u
+OUT=$(realpath -m "${1:-/tmp/gnss_fault_test.xml}")
+HERE=$(cd "$(dirname "$0")" && pwd)
+REPO=$(cd "$HERE/.." && pwd)
+export PATH=/usr/sbin:/usr/bin:/sbin:/bin:$PATH
+if ! rospack find tractor_coop_gnss > /dev/null 2>&1; then
+  for ws in "${TCOOP_WS:-}" "$REPO/catkin_ws"; do
+    [ -n "$ws" ] && [ -f "$ws/devel/setup.bash" ] && { set +u; source "$ws/devel/setup.bash"; set -u; break; }
+  done
+fi
+export PYTHONPATH="$REPO/scripts/lib${PYTHONPATH:+:$PYTHONPATH}"
+
+exec /usr/bin/python3 - "$OUT" "$REPO" <<'PY'
+import math
+import os
+import sys
+
+import yaml
+
+from fault_harness import Abort, PairRun, Report, run_test
+
+out_file, repo = sys.argv[1], sys.argv[2]
+RT = "rt2"
+POSE_TIMEOUT = 0.5   # s, navigator ~pose_timeout default
+NAV_PERIOD = 0.1     # s, control period
+SAMPLE = 0.1         # s, ground-truth period
+HOLD = 15.0          # s of sim time each fault lasts once the tractor stands
+with open(os.path.join(repo, "config/tractors/%s.yaml" % RT)) as f:
+    cfg = yaml.safe_load(f)
+DEAD_TIME = float(cfg["vehicle"]["dead_time"])
+TAU = float(cfg["vehicle"]["speed_time_constant"])
+MAX_DECEL = float(cfg["vehicle"]["max_decel"])
+EPOCH = float(cfg["gnss"]["period"])
+STANDSTILL = 0.05    # m/s: below the tracker's creep speed (the plant's speed decays exponentially)
+STARTUP_REASONS = ("", "recovering", "no fix yet", "no IMU orientation yet")
+
+
+def lag(v):
+    """s for the plant's speed to fall from v to STANDSTILL after a zero command (VehiclePlant: first
+    order with time constant TAU, the decrease limited to MAX_DECEL)."""
+    knee = MAX_DECEL * TAU  # above it the decrease is MAX_DECEL-limited
+    t = (v - knee) / MAX_DECEL if v > knee else 0.0
+    return t + TAU * math.log(min(v, knee) / STANDSTILL) if min(v, knee) > STANDSTILL else t
+
+report = Report("gnss_fault_test", out_file)
+# Rate 5: gnss_sim and gnss_input are not lock-step participants, so their two hops deliver in wall
+# time; at the unlimited rate (13-15x here) a 40 ms scheduling hiccup of the loaded machine is 0.6 s
+# of sim time, beyond the IMU and pose timeouts (a spurious hold). At 5x it is 0.2 s.
+run = PairRun(report, repo, "gnssfault", launch_args={"gnss_receiver": "true"}, rate=5)
+
+
+def body(run):
+    from geometry_msgs.msg import Vector3
+    from std_msgs.msg import Bool, Int8, String
+    run.start()
+    reason_topic, degraded_topic = "/%s/gnss/degraded_reason" % RT, "/%s/gnss/degraded" % RT
+    run.subscribe(reason_topic, String)
+    run.subscribe(degraded_topic, Bool)
+    status_pub = run.publisher("/%s/gnss_sim/fix_status" % RT, Int8)
+    offset_pub = run.publisher("/%s/gnss_sim/position_offset" % RT, Vector3)
+    reasons = run.extra[reason_topic]
+
+    def fault(name, inject, clear, reason_part):
+        """Injects, checks the stop and the standstill, clears, checks the recovery."""
+        with run.lock:
+            v = run.speed_at(RT, len(run.truth[RT]) - 1)
+            n_reasons = len(reasons)
+        t0 = run.sim_now()
+        inject()
+        ok = run.wait_for(lambda: any(reason_part in m.data for _, m in reasons[n_reasons:]), 20.0)
+        with run.lock:
+            seen = sorted(set(m.data for _, m in reasons[n_reasons:]))
+        report.check("%s_reported" % name, ok, "gnss/degraded_reason after the fault: %s" % seen[:4])
+        ok = run.wait_for(lambda: any(m.header.stamp.to_sec() > t0 and m.stopped and "pose estimate stale" in m.status
+                                      for _, m in run.states[RT]), 20.0)
+        report.check("%s_navigator_holds" % name, ok, "%s state never 'pose estimate stale' after the fault" % RT)
+        held = run.wait_for(lambda: run.clock[-1][1] > t0 + HOLD, 60.0)
+        print("fault %s at %.2f s sim, waited to %.2f s sim (%s)" % (name, t0, run.sim_now(), held), flush=True)
+        t_stop = run.stop_after(RT, t0, eps=STANDSTILL)
+        # The speed when the zero command takes effect: after a resume it is still rising.
+        with run.lock:
+            idx = [i for i, r in enumerate(run.truth[RT]) if t0 <= r[1] <= (t_stop or t0 + HOLD)]
+            v = max([v] + [run.speed_at(RT, i) for i in idx if i >= 2])
+        # Detected at the next epoch, pose stale after pose_timeout, held at the next control tick,
+        # the zero speed command acts after the dead time, then the plant's speed lag.
+        bound = EPOCH + POSE_TIMEOUT + NAV_PERIOD + DEAD_TIME + lag(v) + SAMPLE
+        report.measure("%s_peak_speed_after_fault" % name, v, "m/s")
+        if report.check("%s_stops" % name, t_stop is not None, "%s not at a standstill within %.0f s" % (RT, HOLD)):
+            report.measure("%s_stop_time" % name, t_stop - t0, "s sim after the fault")
+            report.measure("%s_stop_time_bound" % name, bound, "s sim")
+            report.check("%s_stop_within_bound" % name, t_stop - t0 <= bound,
+                         "stopped %.2f s after the fault, bound %.2f s (%.1f + %.1f + %.1f + %.1f + lag %.2f + %.1f)" %
+                         (t_stop - t0, bound, EPOCH, POSE_TIMEOUT, NAV_PERIOD, DEAD_TIME, lag(v), SAMPLE))
+            # Standing, not creeping, for the last 5 s of the fault.
+            with run.lock:
+                tr = [(x, y) for _, s, x, y, _ in run.truth[RT] if t0 + HOLD - 5.0 <= s <= t0 + HOLD]
+            span = max((abs(x - tr[0][0]) + abs(y - tr[0][1]) for x, y in tr), default=float("nan"))
+            report.check("%s_stands_while_degraded" % name, bool(tr) and span < 0.01,
+                         "moved %.3f m in the last 5 s of the fault" % span)
+        with run.lock:
+            n_reasons = len(reasons)
+        t1 = run.sim_now()
+        clear()
+        ok = run.wait_for(lambda: any(m.data == "" for _, m in reasons[n_reasons:]), 20.0)
+        report.check("%s_fix_good_again" % name, ok, "gnss/degraded_reason not cleared after the fault went away")
+        ok = run.wait_for(lambda: run.moving_again_after(RT, t1) is not None, 30.0)
+        if report.check("%s_resumes" % name, ok, "%s did not drive again" % RT):
+            report.measure("%s_resume_after" % name, run.moving_again_after(RT, t1) - t1, "s sim after the fix returned")
+        return ok
+
+    with run.lock:
+        report.check("no_degradation_before_faults", all(m.data in STARTUP_REASONS for _, m in reasons),
+                     "reasons before any fault: %s" % sorted(set(m.data for _, m in reasons)))
+    run.wait_mid_pass(RT, 0.3)
+    if not fault("rtk_lost", lambda: status_pub.publish(Int8(0)), lambda: status_pub.publish(Int8(2)),
+                 "RTK fix lost"):
+        raise Abort()
+    t_resumed = run.sim_now()
+    # Driving again for a few seconds before the jump.
+    run.wait_for(lambda: run.clock[-1][1] > t_resumed + 5.0 and run.speed_at(RT, len(run.truth[RT]) - 1) > 0.3, 30.0)
+    fault("jump_5m", lambda: offset_pub.publish(Vector3(0.0, 5.0, 0.0)), lambda: offset_pub.publish(Vector3(0, 0, 0)),
+          "jumped")
+    run.check_safe_and_covered(run.wait_done(150.0))
+    with run.lock:
+        unexpected = sorted(set(m.data for _, m in reasons if m.data not in STARTUP_REASONS and
+                                "RTK fix lost" not in m.data and "jumped" not in m.data))
+    report.check("no_other_degradation", not unexpected, "other reasons seen: %s" % unexpected[:4])
+
+
+run_test(run, body)
+PY

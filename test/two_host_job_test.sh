@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fault test (issue 9): link loss and return during a headland turn, two tractor computers, full
 # stack. Network namespaces tcoop_job1 (RT1) and tcoop_job2 (RT2) joined by a veth pair
-# (scripts/lib/netns.sh), a roscore in each, and in each one tractor's half of the stack on its own
+# (scripts/lib/netns.sh), a ROS master in each, and in each one tractor's half of the stack on its own
 # lock-step sim clock at the same fixed rate (launch/sim_host_rt1.launch: stub ECU, navigator,
 # link_client; launch/sim_host_rt2.launch: stub ECU, navigator, cooperation server); the link is
 # LCM over the veth (ttl=1). The job is config/scenarios/test_short_pair.yaml. An agent in each
@@ -64,36 +64,41 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
+stage() { echo "two_host_job_test: [${SECONDS} s] $*"; }
+stage "checks done"
 netns_setup $NS1 $NS2 $V1 $V2 $IP1 $IP2 || junit_error "network namespace set-up failed"
 "$KEYGEN" "$TMP/pair.key" > /dev/null || junit_error "keygen failed"
 
 inns() {  # inns <ns> <ip> <log> cmd...: runs cmd in the namespace with that host's ROS master
   local ns=$1 ip=$2 log=$3; shift 3
-  # Each "computer" has its own ROS_HOME (the two roscores on port 11311 must not share a pid file).
+  # Each "computer" has its own ROS_HOME and log directory, as on two machines.
   ip netns exec "$ns" env ROS_MASTER_URI="http://$ip:11311" ROS_IP="$ip" ROS_HOSTNAME="$ip" \
     ROS_HOME="$TMP/ros_$ns" ROS_LOG_DIR="$TMP/ros_$ns/log" "$@" > "$log" 2>&1 &
   PIDS+=($!)
 }
 
-# Everything starts at once (start-up is most of the wall time on a loaded machine): a roscore per
-# host (roslaunch --wait needs the /run_id a roscore sets: a bare rosmaster leaves it waiting), the
-# agents (rospy waits for its master), and the two hosts (roslaunch --wait). Nothing moves before the link is healthy, i.e. before both hosts are up, so the
-# agents see the whole job. The loopback CAN buses are unix sockets in one directory of the shared
-# file system: the run id makes their names unique.
-inns $NS1 $IP1 "$TMP/roscore_rt1.log" roscore -p 11311
-inns $NS2 $IP2 "$TMP/roscore_rt2.log" roscore -p 11311
+# Everything starts at once (start-up is most of the wall time on a loaded machine): a bare master
+# per host (rosmaster: one Python start instead of roscore's two, and no rosout needed), the agents
+# (rospy waits for its master), and the two hosts (roslaunch --wait, given the run id a roscore would
+# have set: without one it waits for /run_id on the master). Nothing moves before the link is
+# healthy, i.e. before both hosts are up, so the agents see the whole job. The loopback CAN buses
+# are unix sockets in one directory of the shared file system: the run id makes their names unique.
+RUN_ID=$(cat /proc/sys/kernel/random/uuid)
+inns $NS1 $IP1 "$TMP/master_rt1.log" rosmaster --core -p 11311
+inns $NS2 $IP2 "$TMP/master_rt2.log" rosmaster --core -p 11311
 inns $NS1 $IP1 "$TMP/agent_rt1.log" $PY "$HERE/two_host_job_check.py" agent rt1 "$TMP/events_rt1.jsonl"
 inns $NS2 $IP2 "$TMP/agent_rt2.log" $PY "$HERE/two_host_job_check.py" agent rt2 "$TMP/events_rt2.jsonl"
 for id in rt1 rt2; do
   if [ $id = rt1 ]; then ns=$NS1; ip=$IP1; else ns=$NS2; ip=$IP2; fi
   mkdir -p "$TMP/$id"
-  inns $ns $ip "$TMP/roslaunch_$id.log" roslaunch --wait "$REPO/launch/sim_host_$id.launch" \
+  inns $ns $ip "$TMP/roslaunch_$id.log" roslaunch --wait --run_id "$RUN_ID" "$REPO/launch/sim_host_$id.launch" \
     scenario:="$REPO/config/scenarios/test_short_pair.yaml" out:="$TMP/$id" rate:="$RATE" \
     run_id:="job$$" lcm_url:="$URL" key_file:="$TMP/pair.key"
 done
-netns_wait_master $NS1 $IP1 30 || junit_error "roscore in $NS1 did not come up within 30 s: $(tail -n 5 "$TMP/roscore_rt1.log" | tr '\n' ' ')"
-netns_wait_master $NS2 $IP2 30 || junit_error "roscore in $NS2 did not come up within 30 s: $(tail -n 5 "$TMP/roscore_rt2.log" | tr '\n' ' ')"
-
+stage "started the masters, agents and hosts"
+netns_wait_master $NS1 $IP1 30 || junit_error "ROS master in $NS1 did not come up within 30 s: $(tail -n 5 "$TMP/master_rt1.log" | tr '\n' ' ')"
+netns_wait_master $NS2 $IP2 30 || junit_error "ROS master in $NS2 did not come up within 30 s: $(tail -n 5 "$TMP/master_rt2.log" | tr '\n' ' ')"
+stage "both masters answer"
 $PY "$HERE/two_host_job_check.py" check --out "$OUT" --dir "$TMP" --ns1 $NS1 --ns2 $NS2 --veth1 $V1 --veth2 $V2 \
   --rate "$RATE" --job-tool "$JOB" --scenario "$TMP/rt2/scenario.yaml" --repo "$REPO"
 rc=$?

@@ -28,10 +28,11 @@ netns_setup() {
 }
 
 # netns_wait_master NS IP TIMEOUT_S: polls (every 0.1 s) until the ROS master at http://IP:11311 inside
-# NS answers; non-zero status after TIMEOUT_S.
+# NS answers; non-zero status after TIMEOUT_S of wall time (each probe is a Python start, which takes
+# seconds on a loaded machine, so the deadline is on the clock, not a count of probes).
 netns_wait_master() {
-  local i
-  for i in $(seq $(($3 * 10))); do
+  local deadline=$((SECONDS + $3))
+  while [ $SECONDS -lt $deadline ]; do
     ip netns exec "$1" env ROS_MASTER_URI="http://$2:11311" ROS_IP="$2" rosparam list > /dev/null 2>&1 && return 0
     sleep 0.1
   done

@@ -362,7 +362,7 @@ def main():
         return 0
     p = argparse.ArgumentParser()
     p.add_argument("mode")
-    for name in ("--out", "--dir", "--ns1", "--ns2", "--veth1", "--veth2", "--job-tool", "--scenario", "--repo"):
+    for name in ("--out", "--dir", "--ns1", "--ns2", "--veth1", "--veth2", "--job-tool", "--scenario"):
         p.add_argument(name, required=True)
     p.add_argument("--rate", type=float, required=True)
     return check(p.parse_args())

@@ -96,8 +96,9 @@ TEST_F(Reproduction, OrderingsHold) {
       << "longer rows dilute the turns";
 }
 
-// Known gap: our skip-1 and skip-2 turns are the same forward loop, so the only wait (RT2 at d2 < 2 m
-// until RT1 reaches T_F 4) is equally long in both orders and their difference is noise.
+// Known gap: with RT1 on a fixed side (the only rule that keeps the paper's skip-1 turns forward for
+// both) the two tractors' turns are congruent loops whatever the jump, so skip 1 and skip 2 wait
+// alike (15.4 / 11.4 s against 15.7 / 11.1 s) and the difference is noise (docs/reproduction.md).
 TEST_F(Reproduction, DISABLED_SkipTwoWaitsLessThanSkipOne) {
   EXPECT_LT(wait("skip2", 0), wait("skip1", 0)) << "skip 2 < skip 1 (RT1)";
   EXPECT_LT(wait("skip2", 1), wait("skip1", 1)) << "skip 2 < skip 1 (RT2)";
@@ -117,7 +118,9 @@ TEST_F(Reproduction, AdjacentWaitsWithin25PercentOfTable1) {
   }
 }
 
-// Known gap: skip waits are 7.4 s against the paper's 17.6 / 12.4 s (same cause as above).
+// Known gap: with the paper's nine-step turn (C->D forward) the skip waits are 15.4 / 11.4 s (skip 1)
+// and 15.7 / 11.1 s (skip 2) against 17.6 / 16.2 and 12.4 / 11.2 s: RT2 in skip 1 (-29 %) and RT1 in
+// skip 2 (+27 %) are outside 25 % (same cause as above).
 TEST_F(Reproduction, DISABLED_SkipWaitsWithin25PercentOfTable1) {
   for (const PaperWaits& p : kTable1) {
     const std::string name = p.scenario;

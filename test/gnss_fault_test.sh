@@ -45,7 +45,14 @@ TAU = float(cfg["vehicle"]["speed_time_constant"])
 MAX_DECEL = float(cfg["vehicle"]["max_decel"])
 EPOCH = float(cfg["gnss"]["period"])
 STANDSTILL = 0.05    # m/s: below the tracker's creep speed (the plant's speed decays exponentially)
-STARTUP_REASONS = ("", "recovering", "no fix yet", "no IMU orientation yet")
+STARTUP_REASONS = ("", "recovering")  # once the pose was first good
+
+
+def after_first_good(reasons):
+    """The reasons from the first good fix on (start-up transients before it do not hold a moving
+    tractor: the navigator has not started)."""
+    i = next((k for k, (_, m) in enumerate(reasons) if m.data == ""), len(reasons))
+    return reasons[i:]
 
 
 def lag(v):
@@ -122,8 +129,9 @@ def body(run):
         return ok
 
     with run.lock:
-        report.check("no_degradation_before_faults", all(m.data in STARTUP_REASONS for _, m in reasons),
-                     "reasons before any fault: %s" % sorted(set(m.data for _, m in reasons)))
+        seen = after_first_good(reasons)
+        report.check("no_degradation_before_faults", all(m.data in STARTUP_REASONS for _, m in seen),
+                     "reasons before any fault: %s" % sorted(set(m.data for _, m in seen)))
     run.wait_mid_pass(RT, 0.3)
     if not fault("rtk_lost", lambda: status_pub.publish(Int8(0)), lambda: status_pub.publish(Int8(2)),
                  "RTK fix lost"):
@@ -135,7 +143,7 @@ def body(run):
           "jumped")
     run.check_safe_and_covered(run.wait_done(150.0))
     with run.lock:
-        unexpected = sorted(set(m.data for _, m in reasons if m.data not in STARTUP_REASONS and
+        unexpected = sorted(set(m.data for _, m in after_first_good(reasons) if m.data not in STARTUP_REASONS and
                                 "RTK fix lost" not in m.data and "jumped" not in m.data))
     report.check("no_other_degradation", not unexpected, "other reasons seen: %s" % unexpected[:4])
 

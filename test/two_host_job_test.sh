@@ -52,12 +52,16 @@ $PY -c "import rospy, geometry_msgs.msg, tractor_coop_msgs.msg" 2> /dev/null ||
 
 TMP=$(mktemp -d /tmp/tcoop_two_host_job.XXXXXX)
 PIDS=()
-cleanup() {
+cleanup() {  # SIGINT to everything, 5 s for all of it to exit (one deadline), then SIGKILL
+  local deadline=$((SECONDS + 5)) pid alive
   for pid in "${PIDS[@]}"; do kill -INT "$pid" 2> /dev/null; done
-  for pid in "${PIDS[@]}"; do
-    for _ in $(seq 50); do kill -0 "$pid" 2> /dev/null || break; sleep 0.1; done
-    kill -KILL "$pid" 2> /dev/null
+  while [ $SECONDS -lt $deadline ]; do
+    alive=0
+    for pid in "${PIDS[@]}"; do kill -0 "$pid" 2> /dev/null && alive=1; done
+    [ $alive -eq 0 ] && break
+    sleep 0.1
   done
+  for pid in "${PIDS[@]}"; do kill -KILL "$pid" 2> /dev/null; done
   netns_teardown $NS1 $NS2 $V1
   [ "${KEEP_TMP:-0}" = 1 ] || rm -rf "$TMP"
 }

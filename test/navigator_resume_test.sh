@@ -33,10 +33,12 @@ import sys
 import tempfile
 import threading
 import time
-import xml.sax.saxutils as su
 
 out_file, repo = sys.argv[1], sys.argv[2]
-cases = []
+sys.path.insert(0, os.path.join(repo, "scripts", "lib"))
+from fault_harness import Report  # noqa: E402 - the shared JUnit writer of the fault tests
+
+report = Report("navigator_resume_test", out_file)
 tmp = tempfile.mkdtemp(prefix="tcoop_resume.")
 procs = []
 
@@ -50,27 +52,15 @@ def finish():
             p.wait(timeout=15)
         except subprocess.TimeoutExpired:
             os.killpg(p.pid, signal.SIGKILL)
-    failures = sum(1 for _, f in cases if f is not None)
-    with open(out_file, "w") as f:
-        f.write('<?xml version="1.0" encoding="utf-8"?>\n<testsuite name="navigator_resume_test" tests="%d" '
-                'failures="%d" errors="0" skipped="0">\n' % (len(cases), failures))
-        for name, failure in cases:
-            f.write('  <testcase classname="navigator_resume_test" name=%s>' % su.quoteattr(name))
-            if failure is not None:
-                f.write('<failure message=%s>%s</failure>' % (su.quoteattr(failure[:200]), su.escape(failure)))
-            f.write('</testcase>\n')
-        f.write('</testsuite>\n')
-    for name, failure in cases:
-        print("%-40s %s" % (name, "ok" if failure is None else "FAILED: " + failure))
-    print("navigator_resume_test: %d cases, %d failed (logs in %s)" % (len(cases), failures, tmp))
+    report.write()
+    failures = report.failures()
+    print("navigator_resume_test: %d cases, %d failed (logs in %s)" % (len(report.cases), failures, tmp))
     if not failures:
         shutil.rmtree(tmp, ignore_errors=True)
     sys.exit(1 if failures else 0)
 
 
-def check(name, ok, why):
-    cases.append((name, None if ok else why))
-    return ok
+check = report.check
 
 
 def tool(pkg, exe):

@@ -104,7 +104,9 @@ netns_wait_master $NS1 $IP1 30 || junit_error "ROS master in $NS1 did not come u
 netns_wait_master $NS2 $IP2 30 || junit_error "ROS master in $NS2 did not come up within 30 s: $(tail -n 5 "$TMP/master_rt2.log" | tr '\n' ' ')"
 stage "both masters answer"
 $PY "$HERE/two_host_job_check.py" check --out "$OUT" --dir "$TMP" --ns1 $NS1 --ns2 $NS2 --veth1 $V1 --veth2 $V2 \
-  --rate "$RATE" --job-tool "$JOB" --scenario "$TMP/rt2/scenario.yaml"
+  --rate "$RATE" --job-tool "$JOB" --scenario "$TMP/rt2/scenario.yaml" &
+PIDS+=($!)
+wait $!  # in the background so a SIGINT / SIGTERM runs the cleanup trap at once, not after the checker
 rc=$?
 echo "two_host_job_test: exit $rc after ${SECONDS} s (before cleanup)"
 if [ $rc -ne 0 ]; then

@@ -79,18 +79,21 @@ def body(run):
     status_pub = run.publisher("/%s/gnss_sim/fix_status" % RT, Int8)
     offset_pub = run.publisher("/%s/gnss_sim/position_offset" % RT, Vector3)
     reasons = run.extra[reason_topic]
+    flags = run.extra[degraded_topic]
 
     def fault(name, inject, clear, reason_part):
         """Injects, checks the stop and the standstill, clears, checks the recovery."""
         with run.lock:
             v = run.speed_at(RT, len(run.truth[RT]) - 1)
-            n_reasons = len(reasons)
+            n_reasons, n_flags = len(reasons), len(flags)
         t0 = run.sim_now()
         inject()
         ok = run.wait_for(lambda: any(reason_part in m.data for _, m in reasons[n_reasons:]), 20.0)
         with run.lock:
             seen = sorted(set(m.data for _, m in reasons[n_reasons:]))
         report.check("%s_reported" % name, ok, "gnss/degraded_reason after the fault: %s" % seen[:4])
+        ok = run.wait_for(lambda: any(m.data for _, m in flags[n_flags:]), 10.0)
+        report.check("%s_degraded_flag" % name, ok, "gnss/degraded never true after the fault")
         ok = run.wait_for(lambda: any(m.header.stamp.to_sec() > t0 and m.stopped and "pose estimate stale" in m.status
                                       for _, m in run.states[RT]), 20.0)
         report.check("%s_navigator_holds" % name, ok, "%s state never 'pose estimate stale' after the fault" % RT)
@@ -118,11 +121,13 @@ def body(run):
             report.check("%s_stands_while_degraded" % name, bool(tr) and span < 0.01,
                          "moved %.3f m in the last 5 s of the fault" % span)
         with run.lock:
-            n_reasons = len(reasons)
+            n_reasons, n_flags = len(reasons), len(flags)
         t1 = run.sim_now()
         clear()
-        ok = run.wait_for(lambda: any(m.data == "" for _, m in reasons[n_reasons:]), 20.0)
-        report.check("%s_fix_good_again" % name, ok, "gnss/degraded_reason not cleared after the fault went away")
+        ok = run.wait_for(lambda: any(m.data == "" for _, m in reasons[n_reasons:]) and
+                          any(not m.data for _, m in flags[n_flags:]), 20.0)
+        report.check("%s_fix_good_again" % name, ok,
+                     "gnss/degraded_reason not cleared or gnss/degraded not false after the fault went away")
         ok = run.wait_for(lambda: run.moving_again_after(RT, t1) is not None, 30.0)
         if report.check("%s_resumes" % name, ok, "%s did not drive again" % RT):
             report.measure("%s_resume_after" % name, run.moving_again_after(RT, t1) - t1, "s sim after the fix returned")

@@ -63,6 +63,49 @@ def waits(m):
     return {t["id"]: t.get("wait_per_turn", []) for t in m.get("tractors", [])}
 
 
+def snapshot_section(out, pair):
+    """report.md lines showing the offscreen rviz pictures of the headland turns (OUT/snapshots/*.json
+    from coop_snapshot), each with its caption; [] when the run took none."""
+    folder = os.path.join(out, "snapshots")
+    metas = []
+    for name in sorted(os.listdir(folder)) if os.path.isdir(folder) else []:
+        m = load(os.path.join(folder, name)) if name.endswith(".json") else None
+        # The tool's sidecars only (NAME.json beside NAME.png), not other JSON someone put there.
+        if m and m.get("event") == "turn" and m.get("file") == name[:-5] + ".png" and os.path.isfile(os.path.join(folder, m["file"])):
+            metas.append(m)
+    if not metas:
+        return []
+    metas.sort(key=lambda m: m["stamp"])
+    R = ["## Headland turns (offscreen rviz snapshots)", ""]
+    turn_tractors = sorted({m["turn_tractor"] for m in metas})
+    expected = {t["id"]: len(t.get("wait_per_turn", [])) for t in pair.get("tractors", [])}
+    R.append("Rendered by `coop_snapshot` (config/rviz/coop.rviz, Xvfb + Mesa) from its buffer of the run at "
+             "the stamp named in each caption: the first instant the markers show the tractor at mid-turn "
+             "(T_F 5). Colours: RT1 red, RT2 blue, tillers orange; zones green / yellow / red by their distance "
+             "to the limit; swaths slate pending, cyan in work, brown done.")
+    for tid in turn_tractors:
+        got = sum(1 for m in metas if m["turn_tractor"] == tid)
+        if tid in expected and got != expected[tid]:
+            R.append("")
+            R.append(f"**{got} of {expected[tid]} of {tid.upper()}'s turns have a snapshot** "
+                     "(see the coop_snapshot log under ROS_HOME).")
+    R.append("")
+    for m in metas:
+        tr = m.get("tractors", {})
+        states = ", ".join(f"{tid.upper()} T_F {t.get('turn_state')}" + (" held" if t.get("stopped") else "")
+                           for tid, t in sorted(tr.items()))
+        safety = m.get("safety") or {}
+        zone = (f"{safety.get('model')} zones {num(safety.get('zone_distance'), '{:.2f}')} m apart "
+                f"(limit {num(safety.get('zone_limit'), '{:g}')} m), antennas {num(safety.get('antenna_distance'), '{:.1f}')} m"
+                if safety else "no safety status")
+        caption = f"Turn {m['turn']} ({m['turn_tractor'].upper()}), sim time {m['stamp']:.1f} s: {states}; {zone}"
+        R.append(f"![{caption}](snapshots/{m['file']})")
+        R.append("")
+        R.append(f"*{caption}*")
+        R.append("")
+    return R
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
@@ -171,6 +214,7 @@ def main():
             R.append("")
             R.append("![single-tractor trajectory](single/trajectory.png)")
             R.append("")
+    R += snapshot_section(out, pair)
     R.append("## Files")
     R.append("")
     R.append("| file | what |")
@@ -184,6 +228,7 @@ def main():
                ("link.lcmlog", "the LCM link's traffic (lcm-logger; authenticated envelopes)"),
                ("scenario.yaml", "the scenario exactly as the nodes loaded it"),
                ("roslaunch.log", "the launch's console output"),
+               ("snapshots/", "offscreen rviz pictures of the headland turns, PNG + JSON (view, poses, states, safety status)"),
                ("single/", "the single-tractor baseline run, same files"),
                ("batch/", "the batch simulator's run of the same scenario")]
     for name, what in entries:

@@ -19,8 +19,8 @@ catkin_package(
     visualization_msgs tf2 tf2_ros
 )
 
-# Marker building, plan reading and route playback: plain functions on ROS message types.
-add_library(${PROJECT_NAME} src/Markers.cpp src/RoutePlayback.cpp src/CoopMarkers.cpp)
+# Marker building and the markers node's class: plain functions on ROS message types.
+add_library(${PROJECT_NAME} src/Markers.cpp src/CoopMarkers.cpp)
 target_include_directories(${PROJECT_NAME} PUBLIC include)
 target_link_libraries(${PROJECT_NAME} ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME} ${catkin_EXPORTED_TARGETS})
@@ -29,10 +29,6 @@ target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)
 add_executable(coop_markers src/coop_markers_node.cpp)
 target_link_libraries(coop_markers ${PROJECT_NAME})
 target_compile_options(coop_markers PRIVATE -Wall -Wextra -Werror)
-
-add_executable(viz_demo_publisher src/viz_demo_publisher.cpp)
-target_link_libraries(viz_demo_publisher ${PROJECT_NAME})
-target_compile_options(viz_demo_publisher PRIVATE -Wall -Wextra -Werror)
 
 # Offscreen snapshot tool on librviz (Qt5, OGRE through rviz's include dirs).
 add_executable(coop_snapshot src/coop_snapshot.cpp)
@@ -44,23 +40,24 @@ target_compile_options(coop_snapshot PRIVATE -Wall -Wextra -Werror)
 install(TARGETS ${PROJECT_NAME}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-install(TARGETS coop_markers viz_demo_publisher coop_snapshot RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS coop_markers coop_snapshot RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 catkin_install_python(PROGRAMS scripts/check_snapshot.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  # Marker building and route playback, no ROS master.
+  # Marker building, no ROS master.
   catkin_add_gtest(${PROJECT_NAME}_markers_test test/markers_test.cpp)
   target_link_libraries(${PROJECT_NAME}_markers_test ${PROJECT_NAME} gtest_main)
   target_compile_options(${PROJECT_NAME}_markers_test PRIVATE -Wall -Wextra -Werror)
   # The shipped URDFs: check_urdf, regenerated text equals the checked-in files, dimensions from the config.
   catkin_add_gtest(${PROJECT_NAME}_urdf_test test/urdf_test.cpp)
-  target_link_libraries(${PROJECT_NAME}_urdf_test ${catkin_LIBRARIES} gtest_main)
+  find_package(yaml-cpp REQUIRED)  # the test reads the tractor configs itself
+  target_link_libraries(${PROJECT_NAME}_urdf_test ${catkin_LIBRARIES} yaml-cpp gtest_main)
   target_compile_definitions(${PROJECT_NAME}_urdf_test PRIVATE TRACTOR_COOP_REPO_DIR="${PROJECT_SOURCE_DIR}/../../..")
   target_compile_options(${PROJECT_NAME}_urdf_test PRIVATE -Wall -Wextra -Werror)
-  # tf tree and markers of the running demo (robot_state_publisher x2, viz_demo_publisher, coop_markers).
+  # tf tree and markers of the running simulation (sim_pair.launch: robot_state_publisher x2, navigators, coop_markers).
   add_rostest_gtest(${PROJECT_NAME}_ros_test test/viz_ros.test test/viz_ros_test.cpp)
   target_link_libraries(${PROJECT_NAME}_ros_test ${PROJECT_NAME})
   target_compile_options(${PROJECT_NAME}_ros_test PRIVATE -Wall -Wextra -Werror)

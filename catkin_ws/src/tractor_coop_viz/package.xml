@@ -2,7 +2,7 @@
 <package format="2">
   <name>tractor_coop_viz</name>
   <version>0.1.0</version>
-  <description>Visualisation of tractor_coop: rviz markers of the plan, trajectories, safety zones and link status; a demo route playback; an offscreen librviz snapshot tool.</description>
+  <description>Visualisation of tractor_coop: rviz markers of the plan, trajectories, safety zones and link status; an offscreen librviz snapshot tool.</description>
   <maintainer email="dev@tractor-coop.invalid">tractor_coop developers</maintainer>
   <license>BSD-3-Clause</license>
 
@@ -23,5 +23,12 @@
   <exec_depend>urdf</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rospy</test_depend>
+  <!-- The rostests run launch/sim_pair.launch: every node of the simulation. -->
+  <test_depend>tractor_coop_can</test_depend>
+  <test_depend>tractor_coop_nav</test_depend>
+  <test_depend>tractor_coop_link</test_depend>
+  <test_depend>tractor_coop_server</test_depend>
+  <test_depend>tractor_coop_sim</test_depend>
   <test_depend>gtest</test_depend>
 </package>

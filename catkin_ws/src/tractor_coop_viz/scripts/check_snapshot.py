@@ -4,6 +4,8 @@ tractors are, their safety-zone outlines in zone colours, and not a blank or all
 
     check_snapshot.py SNAPSHOT.png [--config-dir CONFIG] [--model rectangle|circle]
 
+The zone model is the one in the sidecar's safety status when it has one, else --model.
+
 Exit 0 when every check passes; prints one line per check. The view mapping is the TopDownOrtho
 one (angle 0): pixel u = W/2 + (x - X) * Scale, v = H/2 - (y - Y) * Scale.
 """
@@ -105,6 +107,7 @@ def check(png, config_dir=None, model="rectangle", sidecar=None):
     config_dir = config_dir or os.path.join(REPO, "config")
     with open(sidecar or os.path.splitext(png)[0] + ".json") as f:
         meta = json.load(f)
+    model = (meta.get("safety") or {}).get("model") or model
     img = Image.open(png).convert("RGB")
     view = View(meta["view"], img.size)
     results = []

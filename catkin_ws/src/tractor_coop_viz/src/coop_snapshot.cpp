@@ -244,7 +244,7 @@ class Snapshotter : public QObject {
       queued_.push_back({name, ros::Time(t), "at", "", 0});
     }
     connect(&poll_, &QTimer::timeout, this, [this] { poll(); });
-    poll_.start(10);
+    poll_.start(20);
   }
 
  private:

@@ -9,7 +9,6 @@
 #include "tractor_coop_core/safety/RectangleZone.hpp"
 #include "tractor_coop_viz/CoopMarkers.hpp"
 #include "tractor_coop_viz/Markers.hpp"
-#include "tractor_coop_viz/RoutePlayback.hpp"
 
 namespace tv = tractor_coop_viz;
 namespace tc = tractor_coop;
@@ -251,34 +250,4 @@ TEST(MarkerStyle, RejectsBadValuesByName) {
   } catch (const tc::InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("text_height"), std::string::npos);
   }
-}
-
-TEST(RoutePlayback, FollowsTheRouteSegmentsAndTurnStates) {
-  const auto plan = paperPlan();
-  const auto& route = plan.route("rt1");
-  tv::RoutePlayback pb(route);
-  const auto start = pb.stateAt(-5.0, 0.8);  // clamped to the start
-  EXPECT_NEAR(start.pose.x, route.segments[0].points.front().x, 1e-9);
-  EXPECT_NEAR(start.pose.y, route.segments[0].points.front().y, 1e-9);
-  EXPECT_EQ(start.segment_index, 0);
-  EXPECT_EQ(start.turn_state, 0);
-  EXPECT_NEAR(start.d1, route.segments[0].length(), 1e-9);
-  // Halfway through the first turn: segment 1, a turn state, the turn's pass index is still 0.
-  const double mid_turn = route.segments[0].length() + 0.5 * route.segments[1].length();
-  const auto turn = pb.stateAt(mid_turn, 0.8);
-  EXPECT_EQ(turn.segment_index, 1);
-  EXPECT_GE(turn.turn_state, 1);
-  EXPECT_LE(turn.turn_state, 9);
-  EXPECT_EQ(turn.pass_index, 0);
-  EXPECT_EQ(turn.swath, route.segments[1].swath);
-  EXPECT_EQ(std::abs(turn.speed), 0.8);
-  // Second pass: pass index 1, T_F back to 0.
-  const auto pass2 = pb.stateAt(route.segments[0].length() + route.segments[1].length() + 1.0, 0.8);
-  EXPECT_EQ(pass2.segment_index, 2);
-  EXPECT_EQ(pass2.pass_index, 1);
-  EXPECT_EQ(pass2.turn_state, 0);
-  const auto end = pb.stateAt(pb.totalLength() + 1.0, 0.8);
-  EXPECT_TRUE(end.route_done);
-  EXPECT_EQ(end.speed, 0.0);
-  EXPECT_NEAR(end.pose.x, route.segments.back().points.back().x, 1e-9);
 }

@@ -1,4 +1,4 @@
-// Against the running demo (viz_ros.test): the tf tree map -> rtN/base_link -> every URDF link resolves
+// Against the running simulation (viz_ros.test): the tf tree map -> rtN/base_link -> every URDF link resolves
 // for both tractors without shared frame names, and coop_markers publishes zones, status and paths.
 // Waits poll with deadlines; nothing sleeps for synchronisation.
 #include <gtest/gtest.h>
@@ -86,7 +86,7 @@ TEST(Markers, ZonesStatusAndPathsForBothTractors) {
   EXPECT_EQ(last.markers.front().action, visualization_msgs::Marker::DELETEALL);
   for (const auto& m : last.markers) {
     if (m.ns != "zone_outline") continue;
-    // The demo publishes a fresh status each cycle; the marker must carry a zone colour, never the grey.
+    // The server publishes a fresh status each cycle; the marker must carry a zone colour, never the grey.
     EXPECT_FALSE(m.color.r == tractor_coop_viz::unknownZoneColour().r && m.color.g == tractor_coop_viz::unknownZoneColour().g);
     EXPECT_EQ(m.points.size(), 5u);  // rectangle model: closed outline of 4 corners
   }

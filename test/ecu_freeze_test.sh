@@ -30,7 +30,7 @@ import time
 
 import yaml
 
-from fault_harness import Abort, PairRun, Report, run_test
+from fault_harness import Abort, PairRun, Report, plant_stop_lag, run_test
 
 out_file, repo = sys.argv[1], sys.argv[2]
 SILENCE_TIMEOUT = 5.0   # s wall, sim_pair.launch's sim_clock ~silence_timeout
@@ -39,6 +39,11 @@ ECU_CYCLE = 0.05        # s, sim_tractor.launch ecu_cycle
 SAMPLE = 0.1            # s, ground-truth period (GNSS epoch)
 with open(os.path.join(repo, "config/tractors/rt1.yaml")) as f:
     MAX_DECEL = float(yaml.safe_load(f)["vehicle"]["max_decel"])
+with open(os.path.join(repo, "config/tractors/rt2.yaml")) as f:
+    RT2 = yaml.safe_load(f)["vehicle"]
+STATE_TIMEOUT = 0.5     # s, the server's ~state_timeout (docs/server.md)
+PERIOD = 0.1            # s, server cycle and navigator control period
+STANDSTILL = 0.05       # m/s for RT2, stopped through its speed command (exponential speed decay)
 
 report = Report("ecu_freeze_test", out_file)
 run = PairRun(report, repo, "ecufreeze")
@@ -52,15 +57,19 @@ def body(run):
         raise Abort()
     with run.lock:
         v_freeze = run.speed_at("rt1", len(run.truth["rt1"]) - 1)
-        acks_before = len(run.acks.get("/rt1/navigator", []))
     wall_freeze = time.monotonic()
     os.kill(pid, signal.SIGSTOP)
-    sim_freeze = run.sim_now()
     report.measure("rt1_speed_at_freeze", v_freeze, "m/s")
 
-    # The clock goes on without the silent navigator after silence_timeout wall seconds.
-    ok = run.wait_for(lambda: run.clock and run.clock[-1][1] > sim_freeze + 1.0, SILENCE_TIMEOUT + 20.0)
-    resumed_wall = next((w for w, s in run.clock if s > sim_freeze + 0.2), None) if ok else None
+    # The clock goes on without the silent navigator after silence_timeout wall seconds. The freeze
+    # in sim time is the frozen navigator's last state (this script's own clock view lags).
+    def frozen_at():
+        return run.states["rt1"][-1][1].header.stamp.to_sec()
+    ok = run.wait_for(lambda: run.clock[-1][1] > frozen_at() + 1.0, SILENCE_TIMEOUT + 20.0)
+    with run.lock:
+        sim_freeze = frozen_at()
+        resumed_wall = next((w for w, s in run.clock if s > sim_freeze + 0.2), None) if ok else None
+    report.measure("rt1_frozen_at", sim_freeze, "s sim")
     report.check("clock_runs_while_frozen", ok, "sim time stayed at %.2f s for %.0f s wall" %
                  (sim_freeze, SILENCE_TIMEOUT + 20.0))
     if resumed_wall is not None:
@@ -99,14 +108,26 @@ def body(run):
         held = [m.status for w, m in run.states["rt2"] if w > wall_freeze and m.stopped]
     report.check("rt2_held_rt1_state_stale", any("rt1 state" in s for s in held),
                  "rt2 statuses while rt1 frozen: %s" % sorted(set(held))[:5])
-    t_stop2 = run.stop_after("rt2", sim_freeze)
+    # RT2 stops through its navigator: RT1's state is stale after state_timeout, the server's next
+    # cycle commands the stop, the navigator's next tick, then RT2's dead time and speed lag from the
+    # fastest it drove after the freeze.
+    t_stop2 = run.stop_after("rt2", sim_freeze, eps=STANDSTILL)
+    t_still2 = run.stop_after("rt2", sim_freeze)  # 0.02 m/s: the end of the exponential tail
     if report.check("rt2_stops", t_stop2 is not None, "rt2 not at a standstill while rt1 is frozen"):
+        with run.lock:
+            v2 = max(run.speed_at("rt2", i) for i, r in enumerate(run.truth["rt2"])
+                     if i >= 2 and sim_freeze <= r[1] <= t_stop2)
+        bound2 = STATE_TIMEOUT + PERIOD + PERIOD + float(RT2["dead_time"]) + plant_stop_lag(
+            v2, float(RT2["speed_time_constant"]), float(RT2["max_decel"]), STANDSTILL) + SAMPLE
         report.measure("rt2_stop_time", t_stop2 - sim_freeze, "s sim after the freeze")
+        report.measure("rt2_stop_time_bound", bound2, "s sim (peak %.3f m/s)" % v2)
+        report.check("rt2_stop_within_bound", t_stop2 - sim_freeze <= bound2,
+                     "rt2 stopped %.2f s after the freeze, bound %.2f s" % (t_stop2 - sim_freeze, bound2))
 
     # Still both standing when the navigator is woken up.
     wall_cont = time.monotonic()
     sim_cont = run.sim_now()
-    for rt, t_stop in (("rt1", t_stop1), ("rt2", t_stop2)):
+    for rt, t_stop in (("rt1", t_stop1), ("rt2", t_still2)):
         if t_stop is None:
             continue
         with run.lock:
@@ -124,14 +145,18 @@ def body(run):
     if ok:
         report.measure("rt1_resume_after", run.moving_again_after("rt1", sim_cont) - sim_cont, "s sim")
     if run.launch.poll() is None:
+        # A 2 s freeze (the fault's length, not a synchronisation). The clock as this script sees it
+        # lags the real one by its own subscriber delay (tens of ms wall = up to a second of sim time
+        # at the free-running rate), so the advance is taken between 0.5 s and 2 s into the freeze.
         os.kill(pid, signal.SIGSTOP)
+        time.sleep(0.5)
         before = run.sim_now()
-        time.sleep(1.5)  # the length of the second freeze (the fault itself, not a synchronisation)
+        time.sleep(1.5)
         after = run.sim_now()
         os.kill(pid, signal.SIGCONT)
-        report.measure("clock_advance_during_short_freeze", after - before, "s sim")
-        report.check("navigator_readmitted", after - before <= 0.2,
-                     "the clock advanced %.2f s of sim time during a 1.5 s freeze (< silence_timeout): "
+        report.measure("clock_advance_during_short_freeze", after - before, "s sim in 1.5 s wall")
+        report.check("navigator_readmitted", after - before <= 0.1 + 1e-6,
+                     "the clock advanced %.2f s of sim time during 1.5 s of a 2 s freeze (< silence_timeout): "
                      "the navigator was not a participant again" % (after - before))
     run.check_safe_and_covered(run.wait_done(120.0))
 

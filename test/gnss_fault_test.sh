@@ -24,13 +24,13 @@ fi
 export PYTHONPATH="$REPO/scripts/lib${PYTHONPATH:+:$PYTHONPATH}"
 
 exec /usr/bin/python3 - "$OUT" "$REPO" <<'PY'
-import math
 import os
 import sys
+import time
 
 import yaml
 
-from fault_harness import Abort, PairRun, Report, run_test
+from fault_harness import Abort, PairRun, Report, plant_stop_lag, run_test
 
 out_file, repo = sys.argv[1], sys.argv[2]
 RT = "rt2"
@@ -56,11 +56,8 @@ def after_first_good(reasons):
 
 
 def lag(v):
-    """s for the plant's speed to fall from v to STANDSTILL after a zero command (VehiclePlant: first
-    order with time constant TAU, the decrease limited to MAX_DECEL)."""
-    knee = MAX_DECEL * TAU  # above it the decrease is MAX_DECEL-limited
-    t = (v - knee) / MAX_DECEL if v > knee else 0.0
-    return t + TAU * math.log(min(v, knee) / STANDSTILL) if min(v, knee) > STANDSTILL else t
+    """s for RT2's speed to fall from v to STANDSTILL once the zero command acts."""
+    return plant_stop_lag(v, TAU, MAX_DECEL, STANDSTILL)
 
 report = Report("gnss_fault_test", out_file)
 # Rate 5: gnss_sim and gnss_input are not lock-step participants, so their two hops deliver in wall
@@ -79,15 +76,21 @@ def body(run):
     status_pub = run.publisher("/%s/gnss_sim/fix_status" % RT, Int8)
     offset_pub = run.publisher("/%s/gnss_sim/position_offset" % RT, Vector3)
     reasons = run.extra[reason_topic]
+    sim_node = "/%s/gnss_sim" % RT
     flags = run.extra[degraded_topic]
 
-    def fault(name, inject, clear, reason_part):
-        """Injects, checks the stop and the standstill, clears, checks the recovery."""
+    def fault(name, inject, clear, reason_part, applied_log):
+        """Injects, checks the stop and the standstill, clears, checks the recovery. The fault's
+        sim time is when gnss_sim logged taking it (this script's own clock lags)."""
         with run.lock:
             v = run.speed_at(RT, len(run.truth[RT]) - 1)
             n_reasons, n_flags = len(reasons), len(flags)
-        t0 = run.sim_now()
+        wall0 = time.monotonic()
         inject()
+        ok = run.wait_for(lambda: bool(run.rosout_matches(sim_node, applied_log, wall0)), 10.0)
+        if not report.check("%s_applied" % name, ok, "gnss_sim did not log '%s'" % applied_log):
+            raise Abort()
+        t0 = run.rosout_matches(sim_node, applied_log, wall0)[0][2]
         ok = run.wait_for(lambda: any(reason_part in m.data for _, m in reasons[n_reasons:]), 20.0)
         with run.lock:
             seen = sorted(set(m.data for _, m in reasons[n_reasons:]))
@@ -122,8 +125,8 @@ def body(run):
                          "moved %.3f m in the last 5 s of the fault" % span)
         with run.lock:
             n_reasons, n_flags = len(reasons), len(flags)
-        t1 = run.sim_now()
         clear()
+        t1 = run.sim_now()  # at most this script's clock lag early: the resume time reads longer
         ok = run.wait_for(lambda: any(m.data == "" for _, m in reasons[n_reasons:]) and
                           any(not m.data for _, m in flags[n_flags:]), 20.0)
         report.check("%s_fix_good_again" % name, ok,
@@ -139,13 +142,13 @@ def body(run):
                      "reasons before any fault: %s" % sorted(set(m.data for _, m in seen)))
     run.wait_mid_pass(RT, 0.3)
     if not fault("rtk_lost", lambda: status_pub.publish(Int8(0)), lambda: status_pub.publish(Int8(2)),
-                 "RTK fix lost"):
+                 "RTK fix lost", "reporting fix status 0"):
         raise Abort()
     t_resumed = run.sim_now()
     # Driving again for a few seconds before the jump.
     run.wait_for(lambda: run.clock[-1][1] > t_resumed + 5.0 and run.speed_at(RT, len(run.truth[RT]) - 1) > 0.3, 30.0)
     fault("jump_5m", lambda: offset_pub.publish(Vector3(0.0, 5.0, 0.0)), lambda: offset_pub.publish(Vector3(0, 0, 0)),
-          "jumped")
+          "jumped", r"offset \[0.00 5.00 0.00\]")
     run.check_safe_and_covered(run.wait_done(150.0))
     with run.lock:
         unexpected = sorted(set(m.data for _, m in after_first_good(reasons) if m.data not in STARTUP_REASONS and

@@ -96,6 +96,15 @@ def tool(pkg, exe):
     return p.stdout.strip().splitlines()[0] if p.stdout.strip() else ""
 
 
+def plant_stop_lag(v, tau, max_decel, standstill):
+    """s for a VehiclePlant's speed to fall from v to `standstill` (m/s) after a zero speed command
+    has passed the dead time: first order with time constant tau, the decrease limited to max_decel."""
+    knee = max_decel * tau  # above it the decrease is max_decel-limited
+    t = (v - knee) / max_decel if v > knee else 0.0
+    low = min(v, knee)
+    return t + (tau * math.log(low / standstill) if low > standstill else 0.0)
+
+
 class Abort(Exception):
     """A check the rest of the test depends on failed: finish() writes what there is."""
 
@@ -123,7 +132,7 @@ class PairRun:
         self.ecu = {rt: [] for rt in self.TRACTORS}      # (wall, EcuStatus)
         self.clock = []                                  # (wall, sim)
         self.acks = {}                                   # node -> [(wall, stamp)]
-        self.rosout = []                                 # (wall, node, text)
+        self.rosout = []                                 # (wall, node, text, sim stamp)
         self.extra = {}                                  # topic -> [(wall, msg)] (subscribe())
         self._rospy = None
         self._finishing = threading.Lock()
@@ -204,8 +213,8 @@ class PairRun:
             with self.lock:
                 self.acks.setdefault(m.node, []).append((time.monotonic(), m.stamp.to_sec()))
         rospy.Subscriber("/sim/ack", SimAck, on_ack, queue_size=1000)
-        rospy.Subscriber("/rosout_agg", Log, lambda m: rec(self.rosout, (time.monotonic(), m.name, m.msg)),
-                         queue_size=1000)
+        rospy.Subscriber("/rosout_agg", Log, lambda m: rec(self.rosout, (time.monotonic(), m.name, m.msg,
+                                                                         m.header.stamp.to_sec())), queue_size=1000)
 
     def subscribe(self, topic, msg_type):
         """Records another topic into self.extra[topic] as (wall, msg)."""
@@ -348,10 +357,11 @@ class PairRun:
             return None
 
     def rosout_matches(self, node, pattern, since_wall=0.0):
-        """rosout messages of `node` matching the regular expression, after since_wall."""
+        """rosout messages of `node` matching the regular expression, after since_wall, as
+        (wall, text, sim stamp): the stamp is the node's ROS time when it logged (exact sim time)."""
         rx = re.compile(pattern)
         with self.lock:
-            return [(w, t) for w, n, t in self.rosout if n == node and w >= since_wall and rx.search(t)]
+            return [(w, t, st) for w, n, t, st in self.rosout if n == node and w >= since_wall and rx.search(t)]
 
     # --- the end --------------------------------------------------------------------------------
 

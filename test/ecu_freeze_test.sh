@@ -7,7 +7,7 @@
 # v / max_decel (docs/can.md) + one 0.1 s ground-truth sample; RT2 is stopped by the cooperation
 # server because RT1's state is stale (docs/server.md: a stale state holds both tractors) and
 # comes to a standstill; both stay still while RT1 is frozen. SIGCONT: the navigator acknowledges
-# again and is re-admitted (a second, 1.5 s freeze then holds the clock: it waits for it again);
+# again and is re-admitted (a second, 2 s freeze then holds the clock: it waits for it again);
 # RT1 drives again and the job completes with no collision and every swath covered once.
 # Prints the measured stop times (MEASURED lines). Usage: ecu_freeze_test.sh <junit.xml>
 set -u
@@ -155,7 +155,7 @@ def body(run):
         after = run.sim_now()
         os.kill(pid, signal.SIGCONT)
         report.measure("clock_advance_during_short_freeze", after - before, "s sim in 1.5 s wall")
-        report.check("navigator_readmitted", after - before <= 0.1 + 1e-6,
+        report.check("navigator_readmitted", after - before <= 0.05 + 1e-6,  # at most one tick
                      "the clock advanced %.2f s of sim time during 1.5 s of a 2 s freeze (< silence_timeout): "
                      "the navigator was not a participant again" % (after - before))
     run.check_safe_and_covered(run.wait_done(120.0))

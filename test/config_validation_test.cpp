@@ -44,6 +44,8 @@ const std::vector<BadConfig> kRows = {
     // Tractor dimensions and model (config/tractors/rt1.yaml, rt2.yaml).
     {"rt1_zone_width_negative", Target::Rt1, "footprint.l_width", "-2.3", "footprint.l_width"},
     {"rt1_zone_front_negative", Target::Rt1, "footprint.l_front", "-3.0", "footprint.l_front"},
+    // Eq. 3-12 measure the zone front from the rear axle: 0 leaves the tractor's front outside it.
+    {"rt1_zone_front_zero", Target::Rt1, "footprint.l_front", "0.0", "footprint.l_front"},
     {"rt2_zone_rear_nan", Target::Rt2, "footprint.l_rear", ".nan", "footprint.l_rear"},
     {"rt1_wheelbase_zero", Target::Rt1, "vehicle.wheelbase", "0.0", "vehicle.wheelbase"},
     {"rt1_wheelbase_missing", Target::Rt1, "vehicle.wheelbase", nullptr, "vehicle.wheelbase"},
@@ -64,6 +66,8 @@ const std::vector<BadConfig> kRows = {
     {"field_swath_width_negative", Target::Field, "field.swath_width", "-2.2", "field.swath_width"},
     {"field_headland_nan", Target::Field, "field.headland_depth", ".nan", "field.headland_depth"},
     {"field_row_length_missing", Target::Field, "field.row_length", nullptr, "field.row_length"},
+    {"field_swath_width_missing", Target::Field, "field.swath_width", nullptr, "field.swath_width"},
+    {"field_headland_depth_missing", Target::Field, "field.headland_depth", nullptr, "field.headland_depth"},
     {"field_unknown_type", Target::Field, "field.type", "hexagon", "field.type"},
     // Planner, formation, cooperation, loop (the scenario file).
     {"unknown_pass_order", Target::Scenario, "planner.order", "zigzag", "planner.order"},
@@ -88,6 +92,7 @@ const std::vector<BadConfig> kRows = {
     {"link_watchdog_zero", Target::Link, "link.watchdog.timeout_s", "0.0", "watchdog.timeout_s"},
     {"link_heartbeat_negative", Target::Link, "link.heartbeat_period_s", "-0.1", "link.heartbeat_period_s"},
     {"link_peer_is_self", Target::Link, "link.peer_id", "rt1", "link.peer_id"},
+    {"link_self_id_not_a_tractor", Target::Link, "link.self_id", "rt9", "link.self_id"},
     {"link_unknown_key", Target::Link, "link.watchdog.timeout", "0.5", "timeout"},
     {"key_file_31_bytes", Target::KeyFile, "short", nullptr, "pair.key"},
     {"key_file_world_readable", Target::KeyFile, "mode0644", nullptr, "pair.key"},

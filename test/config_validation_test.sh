@@ -38,7 +38,7 @@ out_file, repo = sys.argv[1], sys.argv[2]
 cases = []  # (name, failure or None)
 tmp = tempfile.mkdtemp(prefix="tcoop_cfgval.")
 procs = []
-CAN_NAME = "CAN_NAME:"  # prefix: the output must name the CAN interface (parameter or driver wording) and the value
+CAN_NAME = "CAN_NAME:"  # prefix: the output must name the parameter ~can_interface and the value
 
 
 def find(pkg, exe):
@@ -158,8 +158,8 @@ with open(rt2_journal, "w") as f:
 good = {"tractor_id": "rt1", "scenario_file": scenario, "can_driver": "loopback", "can_interface": bus}
 # (name, parameter overrides (None deletes), text the output must contain)
 bad_runs = [
-    # The CAN driver reports a bad interface as "SocketCAN interface = '<name>'" / "loopback CAN bus
-    # name = '<name>'" (it does not know the ROS parameter): CAN_NAME accepts those with the value.
+    # A bad CAN interface is reported naming the ROS parameter ~can_interface and the value (the
+    # driver's own wording follows): CAN_NAME requires both.
     ("wrong_can_interface_name", {"can_driver": "socketcan", "can_interface": "can0/../etc"}, CAN_NAME + "can0/../etc"),
     ("can_interface_name_too_long", {"can_driver": "socketcan", "can_interface": "can_interface_17c"},
      CAN_NAME + "can_interface_17c"),
@@ -184,7 +184,7 @@ bad_runs = [
 def names(text, expected):
     if expected.startswith(CAN_NAME):
         value = expected[len(CAN_NAME):]
-        return value in text and any(w in text for w in ("can_interface", "CAN interface", "CAN bus name"))
+        return value in text and "can_interface" in text
     return expected in text
 
 
@@ -246,5 +246,50 @@ while time.monotonic() < deadline and control.poll() is None:
 failure = None if seen else "no frame on %s from a navigator with good parameters (exit %s)" % (bus, control.poll())
 cases.append(("navigator.control_good_parameters_send_frames", failure))
 print("navigator control: %s" % (("first frame " + seen.strip()) if seen else failure))
+control.send_signal(signal.SIGINT)
+try:
+    control.wait(timeout=20)
+except subprocess.TimeoutExpired:
+    control.kill()
+
+# A journal of this tractor from another plan (or a completed job) must not block a new job: the
+# navigator logs why it does not resume, starts from the beginning (frames on the bus) and journals
+# the new job in place of the old record.
+old_plan = os.path.join(tmp, "rt1_old_plan.journal")
+body = ("tractor_coop_progress 1\ntractor_id rt1\nroute_fingerprint 1\nsegment_index 3\narc_length 12.5\n"
+        "sequence 9\ncompleted 1\n")
+with open(old_plan, "w") as f:
+    f.write(body + "checksum %016x\n" % fnv1a(body))
+params = dict(good)
+params["journal_file"] = old_plan
+fresh = subprocess.Popen(navigator_args(params, "nav_old_journal"), env=env, stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, text=True, start_new_session=True)
+procs.append(fresh)
+drain()
+seen = None
+deadline = time.monotonic() + 30
+while time.monotonic() < deadline and fresh.poll() is None:
+    try:
+        seen = lines.get(timeout=1.0)
+        break
+    except queue.Empty:
+        pass
+fresh.send_signal(signal.SIGINT)
+try:
+    text = fresh.communicate(timeout=20)[0]
+except subprocess.TimeoutExpired:
+    fresh.kill()
+    text = fresh.communicate()[0]
+with open(old_plan) as f:
+    journal_now = f.read()
+failure = None
+if not seen:
+    failure = "no frame from a navigator given another plan's journal (exit %s): %s" % (fresh.returncode, text[-400:])
+elif "not resumed" not in text:
+    failure = "no log line saying why the journal was not resumed: %s" % text[-400:]
+elif "route_fingerprint 1\n" in journal_now or "completed 1" in journal_now:
+    failure = "the old record was not replaced by the new job's: %s" % journal_now
+cases.append(("navigator.old_or_completed_journal_is_not_resumed", failure))
+print("navigator with another plan's journal: %s" % ("started fresh" if failure is None else failure))
 finish(0)
 PY

@@ -4,7 +4,7 @@ project(tractor_coop_can)
 # The library (codec, drivers, candump logger, EcuStub) is plain C++17 on <linux/can.h> and the
 # core (InvalidInput, validation, VehiclePlant); it links the core only, never ROS. Only the
 # ecu_stub node links roscpp.
-find_package(catkin REQUIRED COMPONENTS geometry_msgs roscpp tractor_coop_core tractor_coop_msgs tractor_coop_ros)
+find_package(catkin REQUIRED COMPONENTS diagnostic_updater geometry_msgs roscpp tractor_coop_core tractor_coop_msgs tractor_coop_ros)
 find_package(Threads REQUIRED)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -17,7 +17,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}
   # roscpp/geometry_msgs only for the node; the exported library links tractor_coop_core alone.
-  CATKIN_DEPENDS geometry_msgs roscpp tractor_coop_core tractor_coop_msgs
+  CATKIN_DEPENDS diagnostic_updater geometry_msgs roscpp tractor_coop_core tractor_coop_msgs
 )
 
 include_directories(include)

@@ -9,6 +9,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>tractor_coop_core</depend>
   <depend>roscpp</depend>
+  <depend>diagnostic_updater</depend>
   <depend>geometry_msgs</depend>
   <depend>tractor_coop_msgs</depend>
   <depend>tractor_coop_ros</depend>

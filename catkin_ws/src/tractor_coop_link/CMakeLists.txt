@@ -57,7 +57,8 @@ add_library(${PROJECT_NAME}
   src/LoopbackTransport.cpp
   src/LcmTransport.cpp
   src/SecureLink.cpp
-  src/LinkConfig.cpp)
+  src/LinkConfig.cpp
+  src/EstopRelay.cpp)
 add_dependencies(${PROJECT_NAME} ${PROJECT_NAME}_lcmgen)
 #catkin_lint: ignore_once external_directory
 target_include_directories(${PROJECT_NAME} PUBLIC
@@ -114,7 +115,8 @@ if(CATKIN_ENABLE_TESTING)
     test/replay_guard_test.cpp
     test/watchdog_test.cpp
     test/secure_link_test.cpp
-    test/link_config_test.cpp)
+    test/link_config_test.cpp
+    test/estop_relay_test.cpp)
   target_link_libraries(link_unit_test ${PROJECT_NAME} gtest_main)
   add_dependencies(link_unit_test tractor_coop_keygen)
   target_compile_definitions(link_unit_test PRIVATE

@@ -7,6 +7,9 @@ add_message_files(FILES
   TractorState.msg
   CoopCommand.msg
   EcuStatus.msg
+  EmergencyStop.msg
+  EmergencyStopResume.msg
+  EmergencyStopState.msg
   SafetyStatus.msg
   SimAck.msg
 )

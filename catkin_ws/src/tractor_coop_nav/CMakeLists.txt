@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.10)
 project(tractor_coop_nav)
 
-find_package(catkin REQUIRED COMPONENTS geometry_msgs nav_msgs roscpp tf2_ros tractor_coop_can tractor_coop_core
+find_package(catkin REQUIRED COMPONENTS diagnostic_updater geometry_msgs nav_msgs roscpp tf2_ros tractor_coop_can tractor_coop_core
   tractor_coop_msgs tractor_coop_ros)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -12,12 +12,12 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}
-  CATKIN_DEPENDS geometry_msgs nav_msgs roscpp tf2_ros tractor_coop_can tractor_coop_core tractor_coop_msgs
+  CATKIN_DEPENDS diagnostic_updater geometry_msgs nav_msgs roscpp tf2_ros tractor_coop_can tractor_coop_core tractor_coop_msgs
     tractor_coop_ros
 )
 
 # The navigator logic without ROS (tested with a loopback bus, no roscore).
-add_library(${PROJECT_NAME} src/Navigator.cpp)
+add_library(${PROJECT_NAME} src/EmergencyStopLatch.cpp src/Navigator.cpp)
 target_link_libraries(${PROJECT_NAME} ${catkin_LIBRARIES})
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)
 
@@ -33,7 +33,7 @@ install(TARGETS ${PROJECT_NAME} navigator
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(${PROJECT_NAME}_test test/closed_loop_can_test.cpp)
+  catkin_add_gtest(${PROJECT_NAME}_test test/closed_loop_can_test.cpp test/emergency_stop_test.cpp)
   target_link_libraries(${PROJECT_NAME}_test ${PROJECT_NAME} gtest_main)
   target_compile_definitions(${PROJECT_NAME}_test PRIVATE TRACTOR_COOP_REPO_DIR="${PROJECT_SOURCE_DIR}/../../..")
   target_compile_options(${PROJECT_NAME}_test PRIVATE -Wall -Wextra -Werror)

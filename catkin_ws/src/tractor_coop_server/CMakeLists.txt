@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.10)
 project(tractor_coop_server)
 
-find_package(catkin REQUIRED COMPONENTS roscpp tractor_coop_core tractor_coop_link tractor_coop_msgs tractor_coop_ros)
+find_package(catkin REQUIRED COMPONENTS diagnostic_updater roscpp tractor_coop_core tractor_coop_link tractor_coop_msgs tractor_coop_ros)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -14,7 +14,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}
-  CATKIN_DEPENDS roscpp tractor_coop_core tractor_coop_link tractor_coop_msgs tractor_coop_ros
+  CATKIN_DEPENDS diagnostic_updater roscpp tractor_coop_core tractor_coop_link tractor_coop_msgs tractor_coop_ros
 )
 
 # The server logic without ROS (observations in, commands and status out; tested without a roscore).

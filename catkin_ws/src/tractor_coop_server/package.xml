@@ -8,6 +8,7 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>roscpp</depend>
+  <depend>diagnostic_updater</depend>
   <depend>tractor_coop_core</depend>
   <depend>tractor_coop_link</depend>
   <depend>tractor_coop_msgs</depend>

@@ -27,6 +27,7 @@ DecoderOptions decoderOptions(const EcuStubOptions& o) {
   DecoderOptions d;
   d.own_address = o.ecu_address;
   d.accepted_sources = {o.navigator_address};
+  d.any_source_pgns = {kPgnStopAllImplementOperations};  // any stop switch on the bus counts
   return d;
 }
 }  // namespace
@@ -34,7 +35,32 @@ DecoderOptions decoderOptions(const EcuStubOptions& o) {
 EcuStub::EcuStub(CanDriver& bus, VehiclePlant& plant, EcuStubOptions options)
     : bus_(bus), plant_(plant), options_(options), decoder_(decoderOptions(options)) {}
 
-void EcuStub::apply(const IsoMessage& message, double now) {
+void EcuStub::applyStopSwitch(const StopAllImplementOperations& m, std::uint8_t source) {
+  auto it = stop_switches_.find(source);
+  // A transition count that moved without a stop seen from that source: a stop frame was missed.
+  const bool missed = it != stop_switches_.end() && m.transition_count != it->second.transitions && !m.stops();
+  StopSwitch& sw = stop_switches_[source];
+  sw.stop = m.stops() || missed || (m.state == ImplementOperations::kNotAvailable && sw.stop);
+  sw.transitions = m.transition_count;
+  if (sw.stop) {
+    if (!estop_) estop_source_ = source;
+    estop_ = true;
+    return;
+  }
+  // Released only by the navigator's explicit permit (the operator's resume), never by silence,
+  // and only once no stop switch on the bus is still pressed.
+  if (estop_ && source == options_.navigator_address && m.state == ImplementOperations::kPermit) {
+    const bool any = std::any_of(stop_switches_.begin(), stop_switches_.end(), [](const auto& kv) { return kv.second.stop; });
+    if (!any) estop_ = false;
+  }
+}
+
+void EcuStub::apply(const IsoMessage& message, std::uint8_t source, double now) {
+  if (const auto* e = std::get_if<StopAllImplementOperations>(&message)) {
+    applyStopSwitch(*e, source);
+    return;
+  }
+  if (source != options_.navigator_address) return;  // only the stop switch is taken from others
   if (const auto* g = std::get_if<GuidanceSystemCommand>(&message)) {
     // Not intended to steer: the navigator has let go; the stub holds the wheels straight.
     curvature_cmd_ = g->status == CurvatureCommandStatus::kIntendedToSteer ? g->curvature : 0.0;
@@ -69,7 +95,7 @@ void EcuStub::step(double dt) {
   while (bus_.receive(frame, std::chrono::milliseconds(0))) {
     if (tap_) tap_(frame);
     const DecodeResult r = decoder_.decode(frame);
-    if (r.ok()) apply(r.frame->message, now);
+    if (r.ok()) apply(r.frame->message, r.frame->id.source, now);
   }
   // Lost once a full command_timeout has passed without a valid command (1 ns slack for rounding),
   // so the stop starts within the timeout, not one cycle after it.
@@ -77,7 +103,7 @@ void EcuStub::step(double dt) {
   lost_ = stale(last_guidance_) || stale(last_speed_);
   const bool brake = functions_.brake == BitState::kOn;
   const bool engine_stopped = functions_.engine_stop == BitState::kOn;
-  holding_ = lost_ || brake || engine_stopped;
+  holding_ = estop_ || lost_ || brake || engine_stopped;
   if (holding_) {
     plant_.emergencyStop();
   } else if (plant_.emergencyStopped()) {
@@ -96,6 +122,7 @@ void EcuStub::step(double dt) {
 }
 
 std::string EcuStub::holdReason() const {
+  if (estop_) return "emergency stop";
   if (lost_) return "commands lost";
   if (functions_.brake == BitState::kOn) return "brake on";
   if (functions_.engine_stop == BitState::kOn) return "engine stopped";

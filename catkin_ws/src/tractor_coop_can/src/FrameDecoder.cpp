@@ -62,7 +62,8 @@ DecodeResult decodeFrame(const can_frame& frame, const DecoderOptions& options) 
   const std::uint32_t pgn = id->pgn;
   const bool known = pgn == kPgnGuidanceSystemCommand || pgn == kPgnGuidanceMachineInfo ||
                      pgn == kPgnMachineSelectedSpeedCmd || pgn == kPgnWheelBasedSpeedDistance ||
-                     pgn == kPgnTractorFunctionCommand || pgn == kPgnTractorFunctionStatus;
+                     pgn == kPgnTractorFunctionCommand || pgn == kPgnTractorFunctionStatus ||
+                     pgn == kPgnStopAllImplementOperations;
   if (!known) return reject(RejectReason::kUnknownPgn, pgnName(pgn) + " in " + text);
   if (frame.can_dlc != 8) {
     return reject(RejectReason::kBadDlc, pgnName(pgn) + " with DLC " + std::to_string(frame.can_dlc) + " (must be 8) in " + text);
@@ -71,7 +72,8 @@ DecodeResult decodeFrame(const can_frame& frame, const DecoderOptions& options) 
       id->destination != options.own_address) {
     return reject(RejectReason::kNotAddressedToUs, pgnName(pgn) + " for " + hex2(id->destination) + " in " + text);
   }
-  if (!options.accepted_sources.empty() && options.accepted_sources.count(id->source) == 0) {
+  if (!options.accepted_sources.empty() && options.accepted_sources.count(id->source) == 0 &&
+      options.any_source_pgns.count(pgn) == 0) {
     return reject(RejectReason::kUnexpectedSource, pgnName(pgn) + " from " + hex2(id->source) + " in " + text);
   }
 
@@ -84,6 +86,8 @@ DecodeResult decodeFrame(const can_frame& frame, const DecoderOptions& options) 
     case kPgnMachineSelectedSpeedCmd: return finish(*id, decodeMachineSelectedSpeedCommand(p, &problem), problem, pgn);
     case kPgnWheelBasedSpeedDistance: return finish(*id, decodeWheelBasedSpeedDistance(p, &problem), problem, pgn);
     case kPgnTractorFunctionCommand: return finish(*id, decodeTractorFunctionCommand(p, &problem), problem, pgn);
+    case kPgnStopAllImplementOperations:
+      return finish(*id, decodeStopAllImplementOperations(p, &problem), problem, pgn);
     default: return finish(*id, decodeTractorFunctionStatus(p, &problem), problem, pgn);
   }
 }

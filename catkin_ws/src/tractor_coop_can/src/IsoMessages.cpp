@@ -270,6 +270,23 @@ std::optional<TractorFunctionStatus> decodeTractorFunctionStatus(const Payload& 
   return m;
 }
 
+Payload encodePayload(const StopAllImplementOperations& m) {
+  Payload p = filled();  // bytes 0-5 reserved
+  p[6] = m.transition_count;
+  p[7] = static_cast<std::uint8_t>(0xFC | bits2("StopAllImplementOperations.state", u8(m.state)));
+  return p;
+}
+
+std::optional<StopAllImplementOperations> decodeStopAllImplementOperations(const Payload& p, std::string* problem) {
+  // Every 2-bit code is meaningful (error stops, n/a says nothing); reserved bits are not checked,
+  // as receivers of the ISOBUS shortcut button do not check them either.
+  (void)problem;
+  StopAllImplementOperations m;
+  m.transition_count = p[6];
+  m.state = static_cast<ImplementOperations>(p[7] & 0x3);
+  return m;
+}
+
 std::uint32_t pgnOf(const IsoMessage& message) {
   return std::visit([](const auto& m) { return std::decay_t<decltype(m)>::kPgn; }, message);
 }
@@ -301,6 +318,7 @@ std::string pgnName(std::uint32_t pgn) {
     case kPgnWheelBasedSpeedDistance: return "WheelBasedSpeedDistance";
     case kPgnTractorFunctionCommand: return "TractorFunctionCommand";
     case kPgnTractorFunctionStatus: return "TractorFunctionStatus";
+    case kPgnStopAllImplementOperations: return "StopAllImplementOperations";
     default: return "PGN " + hex(pgn);
   }
 }

@@ -309,6 +309,60 @@ TEST(RoundTrip, RandomMessagesSurviveEncodeAndDecodeWithinHalfABit) {
   EXPECT_EQ(decoder.counters().totalRejected(), 0u);
 }
 
+// ISO 11783-7 All Implements Stop Operations Switch State, PGN 0xFD02 (64770), PDU2 broadcast:
+// bytes 0-5 reserved (FF), byte 6 = permit->stop transitions since power up, byte 7 bits 0-1 =
+// SPN 5140 (00 stop, 01 permit), bits 2-7 reserved (1s). Layout as AgIsoStack++'s
+// isobus_shortcut_button_interface.cpp sends it (0xFC | state).
+TEST(StopAllImplementOperations, StopAndPermitBytesAndTheFrameId) {
+  StopAllImplementOperations stop;
+  stop.state = ImplementOperations::kStop;
+  stop.transition_count = 1;
+  EXPECT_EQ(bytes(encodePayload(stop)), (std::vector<std::uint8_t>{0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x01, 0xFC}));
+  StopAllImplementOperations permit;
+  permit.state = ImplementOperations::kPermit;
+  permit.transition_count = 7;
+  EXPECT_EQ(bytes(encodePayload(permit)), (std::vector<std::uint8_t>{0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x07, 0xFD}));
+  // Priority 3, PGN 0xFD02, from the navigator 0x80: 3 << 26 | 0xFD02 << 8 | 0x80 = 0x0CFD0280.
+  const can_frame f = encodeFrame(stop, Addressing{0x80, kGlobalAddress, {}});
+  EXPECT_EQ(f.can_id, 0x0CFD0280u | CAN_EFF_FLAG);
+  EXPECT_EQ(pgnName(kPgnStopAllImplementOperations), "StopAllImplementOperations");
+  // Decode: every state code is meaningful; error stops (fail safe), n/a says nothing.
+  const auto d = decodeStopAllImplementOperations({0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x2A, 0xFC});
+  ASSERT_TRUE(d.has_value());
+  EXPECT_EQ(d->state, ImplementOperations::kStop);
+  EXPECT_EQ(d->transition_count, 0x2A);
+  EXPECT_TRUE(d->stops());
+  EXPECT_TRUE(decodeStopAllImplementOperations({0, 0, 0, 0, 0, 0, 0, 0xFE})->stops());   // error
+  EXPECT_FALSE(decodeStopAllImplementOperations({0, 0, 0, 0, 0, 0, 0, 0xFF})->stops());  // n/a
+  EXPECT_FALSE(decodeStopAllImplementOperations({0, 0, 0, 0, 0, 0, 0, 0xFD})->stops());  // permit
+  StopAllImplementOperations bad;
+  bad.state = static_cast<ImplementOperations>(4);
+  expectInvalid([&] { encodePayload(bad); }, {"StopAllImplementOperations.state", "4"});
+}
+
+TEST(FrameDecoder, StopSwitchFramesAreAcceptedFromAnySourceButNothingElseIs) {
+  DecoderOptions options;
+  options.own_address = 0xF0;
+  options.accepted_sources = {0x80};
+  options.any_source_pgns = {kPgnStopAllImplementOperations};
+  FrameDecoder decoder(options);
+  // A physical e-stop ECU at 0x2A: 0x0CFD022A.
+  const DecodeResult r = decoder.decode(frameWith(0x0CFD022A, {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x01, 0xFC}));
+  ASSERT_TRUE(r.ok()) << r.detail;
+  EXPECT_EQ(r.frame->id.source, 0x2A);
+  EXPECT_TRUE(std::get<StopAllImplementOperations>(r.frame->message).stops());
+  // A speed command from 0x2A is still refused.
+  const DecodeResult cmd = decoder.decode(frameWith(0x0CFD432A, {0xC4, 0x09, 0xB8, 0x0B, 0xFF, 0xFF, 0xFF, 0xFD}));
+  EXPECT_FALSE(cmd.ok());
+  EXPECT_EQ(cmd.reason, RejectReason::kUnexpectedSource);
+  // Without any_source_pgns the stop switch from 0x2A is refused like anything else.
+  FrameDecoder strict(DecoderOptions{0xF0, {0x80}, {}});
+  EXPECT_EQ(strict.decode(frameWith(0x0CFD022A, {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x01, 0xFC})).reason,
+            RejectReason::kUnexpectedSource);
+  // DLC 7 is rejected.
+  EXPECT_EQ(decoder.decode(frameWith(0x0CFD022A, {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x01})).reason, RejectReason::kBadDlc);
+}
+
 TEST(FrameDecoder, RejectsAndCountsEachReasonWithoutAMessage) {
   DecoderOptions options;
   options.own_address = 0xF0;

@@ -18,7 +18,7 @@ namespace {
 
 struct Navigator {
   std::unique_ptr<LoopbackCanDriver> bus;
-  FrameDecoder decoder{DecoderOptions{kNavigatorAddress, {kTractorEcuAddress}}};
+  FrameDecoder decoder{DecoderOptions{kNavigatorAddress, {kTractorEcuAddress}, {}}};
   geometry_msgs::PoseStamped truth, gnss;
   int truth_count = 0, gnss_count = 0;
   std::optional<WheelBasedSpeedDistance> wheel;

@@ -130,7 +130,7 @@ TEST_F(EcuStubTest, MalformedAndForeignFramesAreCountedNotApplied) {
 }
 
 TEST_F(EcuStubTest, ReportsStatusEvery100ms) {
-  FrameDecoder nav_decoder(DecoderOptions{kNavigatorAddress, {kTractorEcuAddress}});
+  FrameDecoder nav_decoder(DecoderOptions{kNavigatorAddress, {kTractorEcuAddress}, {}});
   int info = 0, wheel = 0, status = 0;
   double last_speed = -1.0;
   for (int i = 0; i < 200; ++i) {  // 2 s
@@ -190,4 +190,65 @@ TEST(EcuStubOptions, Validate) {
   o = EcuStubOptions{};
   o.ecu_address = 0xFF;
   EXPECT_THROW(o.validate("ecu"), InvalidInput);
+}
+
+namespace {
+can_frame stopSwitch(std::uint8_t source, ImplementOperations state, std::uint8_t count) {
+  StopAllImplementOperations m;
+  m.state = state;
+  m.transition_count = count;
+  return encodeFrame(m, {source, kGlobalAddress, {}});
+}
+}  // namespace
+
+TEST_F(EcuStubTest, EmergencyStopBrakesAtMaxDecelAndHoldsUntilTheNavigatorsPermit) {
+  drive(15.0, 0.0, 1.0);
+  ASSERT_NEAR(plant_->speed(), 1.0, 0.02);
+  const double v0 = plant_->speed();
+  nav_bus_->send(stopSwitch(kNavigatorAddress, ImplementOperations::kStop, 1));
+  ecu_->step(0.01);
+  EXPECT_TRUE(ecu_->emergencyStopped());
+  EXPECT_TRUE(ecu_->holding());
+  EXPECT_EQ(ecu_->holdReason(), "emergency stop");
+  // Fresh guidance and speed commands keep coming (the navigator keeps its command cycle): they
+  // do not release the latch. Standstill after v / max_decel, without the 1.8 s dead time.
+  double t = 0.01;
+  int cycles = 0;
+  while (plant_->speed() > 0.0 && t < 10.0) {
+    if (cycles++ % 10 == 0) sendCommands(0.0, 1.0);
+    ecu_->step(0.01);
+    t += 0.01;
+  }
+  EXPECT_LE(t, v0 / VehicleParams{}.max_decel + 0.02) << "braking took " << t << " s";
+  drive(10.0, 0.0, 1.0);
+  EXPECT_EQ(plant_->speed(), 0.0);
+  // A permit from another node is no resume; only the navigator's permit releases the latch.
+  nav_bus_->send(stopSwitch(0x2A, ImplementOperations::kPermit, 0));
+  drive(1.0, 0.0, 1.0);
+  EXPECT_TRUE(ecu_->emergencyStopped());
+  nav_bus_->send(stopSwitch(kNavigatorAddress, ImplementOperations::kPermit, 1));
+  ecu_->step(0.01);
+  EXPECT_FALSE(ecu_->emergencyStopped());
+  drive(5.0, 0.0, 1.0);
+  EXPECT_GT(plant_->speed(), 0.5);  // drives again (after the plant's dead time)
+}
+
+TEST_F(EcuStubTest, AStopSwitchOfAnotherNodeHoldsUntilReleasedAndPermitted) {
+  drive(15.0, 0.0, 1.0);
+  nav_bus_->send(stopSwitch(0x2A, ImplementOperations::kStop, 1));  // a physical e-stop ECU
+  ecu_->step(0.01);
+  EXPECT_TRUE(ecu_->emergencyStopped());
+  EXPECT_EQ(ecu_->emergencyStopSource(), 0x2A);
+  EXPECT_EQ(ecu_->counters().count(RejectReason::kUnexpectedSource), 0u);
+  // The navigator's permit while the button is still pressed: still held.
+  nav_bus_->send(stopSwitch(kNavigatorAddress, ImplementOperations::kPermit, 0));
+  drive(3.0, 0.0, 1.0);
+  EXPECT_TRUE(ecu_->emergencyStopped());
+  EXPECT_EQ(plant_->speed(), 0.0);
+  nav_bus_->send(stopSwitch(0x2A, ImplementOperations::kPermit, 1));  // button released
+  drive(1.0, 0.0, 1.0);
+  EXPECT_TRUE(ecu_->emergencyStopped());  // releasing the button is no resume
+  nav_bus_->send(stopSwitch(kNavigatorAddress, ImplementOperations::kPermit, 0));
+  ecu_->step(0.01);
+  EXPECT_FALSE(ecu_->emergencyStopped());
 }

@@ -1,14 +1,21 @@
 // link_client (RT1): sends RT1's state to the cooperation server over the authenticated LCM link
 // and republishes the server's commands for RT1 on RT1's command topic. While the link watchdog
 // wants the tractor still (waiting, lost, recovering) it commands RT1 to stop itself, with reason
-// "link lost": the server cannot reach RT1 then, so RT1 must not depend on it to stop.
+// "link lost": the server cannot reach RT1 then, so RT1 must not depend on it to stop. It also
+// relays the emergency stop both ways (EstopRelay, docs/faults.md): RT1's latch (estop_state) goes
+// to the server in the state flags, the server's e-stop / resume arrive in the commands and are
+// published on RT1's estop / estop_resume.
 #include <ros/ros.h>
 
 #include <mutex>
 #include <optional>
 
+#include "tractor_coop_link/EstopRelay.hpp"
 #include "tractor_coop_link_ros/Conversions.hpp"
 #include "tractor_coop_link_ros/LinkEndpoint.hpp"
+#include "tractor_coop_msgs/EmergencyStop.h"
+#include "tractor_coop_msgs/EmergencyStopResume.h"
+#include "tractor_coop_msgs/EmergencyStopState.h"
 #include "tractor_coop_ros/Params.hpp"
 
 namespace {
@@ -34,6 +41,10 @@ int main(int argc, char** argv) {
     std::optional<tractor_coop::CooperationCommand> server_command;
     bool link_stop = true;
     std::string link_state = "waiting";
+    tractor_coop::EstopRelay estop_relay;
+    ros::Publisher estop_pub = nh.advertise<tractor_coop_msgs::EmergencyStop>("estop", 10);
+    ros::Publisher resume_pub = nh.advertise<tractor_coop_msgs::EmergencyStopResume>("estop_resume", 10);
+    const std::string relay_source = "link " + peer;
 
     // The command RT1's navigator gets: the server's, overridden by a stop while the link is not healthy.
     const auto publishEffective = [&]() {
@@ -57,6 +68,23 @@ int main(int argc, char** argv) {
       const bool previous = server_command ? server_command->stop : true;
       server_command = tractor_coop_link_ros::fromLcm(m, previous);
       publishEffective();
+      const tractor_coop::EstopAction a = estop_relay.incoming(
+          {(m.estop & tractor_coop_lcm::coop_command_t::ESTOP_ENGAGED) != 0,
+           (m.estop & tractor_coop_lcm::coop_command_t::ESTOP_RESUME) != 0});
+      if (a == tractor_coop::EstopAction::Engage) {
+        tractor_coop_msgs::EmergencyStop e;
+        e.header.stamp = ros::Time::now();
+        e.source = relay_source;
+        e.reason = "emergency stop on " + peer;
+        estop_pub.publish(e);
+        ROS_ERROR_STREAM("link_client " << self << ": emergency stop from " << peer << ": stopping " << self);
+      } else if (a == tractor_coop::EstopAction::Resume) {
+        tractor_coop_msgs::EmergencyStopResume r;
+        r.header.stamp = ros::Time::now();
+        r.source = relay_source;
+        resume_pub.publish(r);
+        ROS_WARN_STREAM("link_client " << self << ": emergency stop resumed on " << peer << ": resuming " << self);
+      }
       server_command->skip_turn_step = false;  // a skip is acted on once; never repeat it from the hold
     });
     endpoint.onState([&](const tractor_coop_lcm::tractor_state_t& s) {
@@ -66,6 +94,7 @@ int main(int argc, char** argv) {
       std::lock_guard<std::mutex> lock(mutex);
       link_stop = stop;
       link_state = state;
+      if (stop) estop_relay.peerLost();  // never resumes; a peer still stopped on return engages again
       if (stop)
         ROS_WARN_STREAM("link_client " << self << ": link " << state << ": commanding " << self << " to stop");
       else
@@ -75,7 +104,20 @@ int main(int argc, char** argv) {
 
     ros::Subscriber state_sub = nh.subscribe<tractor_coop_msgs::TractorState>(
         "state", 10, [&](const tractor_coop_msgs::TractorState::ConstPtr& m) {
-          endpoint.sendState(tractor_coop_link_ros::toLcm(*m, endpoint.stopRequired()));
+          tractor_coop_lcm::tractor_state_t s = tractor_coop_link_ros::toLcm(*m, endpoint.stopRequired());
+          tractor_coop::EstopSignal e;
+          {
+            std::lock_guard<std::mutex> lock(mutex);
+            e = estop_relay.outgoing(ros::WallTime::now().toSec());
+          }
+          if (e.engaged) s.flags |= tractor_coop_lcm::tractor_state_t::FLAG_ESTOP;
+          if (e.resume) s.flags |= tractor_coop_lcm::tractor_state_t::FLAG_ESTOP_RESUME;
+          endpoint.sendState(s);
+        });
+    ros::Subscriber estop_state_sub = nh.subscribe<tractor_coop_msgs::EmergencyStopState>(
+        "estop_state", 10, [&](const tractor_coop_msgs::EmergencyStopState::ConstPtr& m) {
+          std::lock_guard<std::mutex> lock(mutex);
+          estop_relay.local(m->engaged, m->resumes, ros::WallTime::now().toSec());
         });
     // Keeps the stop in force while held (a navigator that starts late still gets it).
     ros::WallTimer hold_timer = nh.createWallTimer(ros::WallDuration(hold_period), [&](const ros::WallTimerEvent&) {

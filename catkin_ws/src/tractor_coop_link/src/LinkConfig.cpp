@@ -32,6 +32,11 @@ LinkConfig readLinkConfig(const YamlReader& link) {
     o.replay.max_candidate_boots = r.getInt("max_candidate_boots", o.replay.max_candidate_boots);
     o.replay.max_retired_boots = r.getInt("max_retired_boots", o.replay.max_retired_boots);
   }
+  // The deployed link pairs the two tractors of the paper: anything else is a typo (rt9) that
+  // would make the link wait forever for a peer that never exists.
+  for (const auto& [key, id] : {std::pair<const char*, std::string>{"self_id", o.self_id}, {"peer_id", o.peer_id}}) {
+    if (id != "rt1" && id != "rt2") failInput(link.name(key), id, "must be rt1 or rt2");
+  }
   o.validate();
   if (c.lcm_url.rfind("udpm://", 0) != 0 && c.lcm_url.rfind("memq://", 0) != 0) {
     failInput(link.name("lcm_url"), c.lcm_url, "must be a udpm:// (or memq://) LCM URL");

@@ -53,6 +53,9 @@ TEST(LinkConfig, ErrorsNameTheParameter) {
             std::string::npos);
   EXPECT_NE(errorOf("link: {key_file: /k, peer_id: 'r t'}").find("link.peer_id"),
             std::string::npos);
+  EXPECT_NE(errorOf("link: {key_file: /k, self_id: rt9}").find("link.self_id = rt9: must be rt1 or rt2"),
+            std::string::npos);
+  EXPECT_NE(errorOf("link: {key_file: /k, peer_id: rt3}").find("link.peer_id = rt3"), std::string::npos);
   EXPECT_NE(errorOf("link: {key_file: /k, replay: {window: 99}}").find("replay.window = 99"),
             std::string::npos);
 }

@@ -1,5 +1,6 @@
 // navigator: follows this tractor's route of the job through the CAN link to its ECU.
 // Parameters are read and validated into options before the bus is opened or anything is sent.
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Path.h>
@@ -14,7 +15,11 @@
 #include "tractor_coop_can/SocketCanDriver.hpp"
 #include "tractor_coop_core/control/ProgressJournal.hpp"
 #include "tractor_coop_core/control/FollowerObservation.hpp"
+#include "tractor_coop_can/IsoMessages.hpp"
 #include "tractor_coop_msgs/CoopCommand.h"
+#include "tractor_coop_msgs/EmergencyStop.h"
+#include "tractor_coop_msgs/EmergencyStopResume.h"
+#include "tractor_coop_msgs/EmergencyStopState.h"
 #include "tractor_coop_msgs/TractorState.h"
 #include "tractor_coop_nav/Navigator.hpp"
 #include "tractor_coop_ros/Conversions.hpp"
@@ -82,7 +87,9 @@ int main(int argc, char** argv) {
     if (!journal_file.empty()) {
       try {
         journal.emplace(journal_file);
-        if (const auto r = journal->loadFor(progress.tractor_id, progress.route_fingerprint)) progress = *r;
+        std::string ignored;
+        if (const auto r = journal->resumeFor(progress.tractor_id, progress.route_fingerprint, &ignored)) progress = *r;
+        if (!ignored.empty()) ROS_WARN("navigator %s: %s", o.nav.tractor_id.c_str(), ignored.c_str());
         ++progress.sequence;
         journal->record(progress);
       } catch (const tractor_coop::InvalidInput& e) {
@@ -100,8 +107,16 @@ int main(int argc, char** argv) {
       ROS_WARN("navigator %s: resuming from %s at segment %zu, s = %.2f m", o.nav.tractor_id.c_str(),
                journal_file.c_str(), offset, progress.arc_length);
 
-    auto bus = makeDriver(o, pnh);
-    bus->open();  // a missing interface is an error naming it, before any command
+    std::unique_ptr<tractor_coop::can::CanDriver> bus;
+    try {
+      bus = makeDriver(o, pnh);
+      bus->open();  // a missing interface is an error naming it, before any command
+    } catch (const tractor_coop::can::CanDriverError& e) {
+      tractor_coop::failInput(pnh.resolveName("can_interface"), "'" + o.can_interface + "'", e.what());
+    } catch (const tractor_coop::InvalidInput& e) {
+      if (o.can_driver != "loopback" && o.can_driver != "socketcan") throw;  // ~can_driver, named already
+      tractor_coop::failInput(pnh.resolveName("can_interface"), "'" + o.can_interface + "'", e.what());
+    }
     tractor_coop_nav::Navigator navigator(o.nav, driven, tractor.vehicle, tractor.tracker, *bus);
     bool have_pose = false;  // progress is journaled from real poses only
 
@@ -129,6 +144,80 @@ int main(int argc, char** argv) {
         });
 
     const std::string id = o.nav.tractor_id;
+
+    // Emergency stop (docs/faults.md): `estop` engages the latch, only `estop_resume` releases it;
+    // the latch is published on `estop_state` (latched) on every change and once a second.
+    ros::Publisher estop_pub = nh.advertise<tractor_coop_msgs::EmergencyStopState>("estop_state", 10, true);
+    const auto estopMessage = [&](const ros::Time& stamp) {
+      const tractor_coop_nav::EmergencyStopLatch& l = navigator.emergencyStopLatch();
+      tractor_coop_msgs::EmergencyStopState m;
+      m.header.stamp = stamp;
+      m.engaged = l.engaged();
+      m.source = l.source();
+      m.reason = l.reason();
+      if (l.engaged()) m.engaged_at = ros::Time(std::max(0.0, l.engagedAt()));
+      m.engagements = l.engagements();
+      m.resumes = l.resumes();
+      m.bus_stop_sources = l.busStopSources();
+      return m;
+    };
+    tractor_coop_msgs::EmergencyStopState last_estop = estopMessage(ros::Time::now());
+    estop_pub.publish(last_estop);
+    ros::Time last_estop_publish = ros::Time::now();
+    ros::Subscriber estop_sub = nh.subscribe<tractor_coop_msgs::EmergencyStop>(
+        "estop", 10, [&](const tractor_coop_msgs::EmergencyStop::ConstPtr& m) {
+          if (!navigator.emergencyStopLatch().engaged())
+            ROS_ERROR("navigator %s: EMERGENCY STOP from '%s'%s%s", id.c_str(), m->source.c_str(),
+                      m->reason.empty() ? "" : ": ", m->reason.c_str());
+          navigator.emergencyStop(m->source.empty() ? "unnamed" : m->source, m->reason, ros::Time::now().toSec());
+        });
+    ros::Subscriber resume_sub = nh.subscribe<tractor_coop_msgs::EmergencyStopResume>(
+        "estop_resume", 10, [&](const tractor_coop_msgs::EmergencyStopResume::ConstPtr& m) {
+          std::string why;
+          if (navigator.resumeEmergencyStop(m->source, &why))
+            ROS_WARN("navigator %s: emergency stop released by '%s': the job continues", id.c_str(), m->source.c_str());
+          else if (why != "not engaged")
+            ROS_ERROR("navigator %s: resume from '%s' %s", id.c_str(), m->source.c_str(), why.c_str());
+        });
+
+    // /diagnostics: the CAN link to the ECU and the emergency stop.
+    diagnostic_updater::Updater updater(nh, pnh);
+    updater.setHardwareID(id + " navigator CAN " + o.can_interface);
+    updater.add("CAN " + o.can_interface, [&](diagnostic_updater::DiagnosticStatusWrapper& stat) {
+      const double t = ros::Time::now().toSec();
+      const double age = navigator.lastEcuFrameTime() < 0.0 ? -1.0 : t - navigator.lastEcuFrameTime();
+      const bool open = bus->state() == tractor_coop::can::DriverState::kOpen;
+      if (!open)
+        stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "bus not open");
+      else if (age < 0.0)
+        stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no frame from the ECU yet");
+      else if (age > 0.5)
+        stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "ECU silent");
+      else
+        stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "ECU reporting");
+      std::uint64_t sent = 0, received = 0;
+      for (const auto& kv : navigator.sentPerPgn()) sent += kv.second;
+      for (const auto& kv : navigator.receivedPerPgn()) received += kv.second;
+      stat.add("driver", o.can_driver);
+      stat.add("bus open", open ? "true" : "false");
+      stat.add("frames sent", sent);
+      stat.add("frames received", received);
+      stat.add("frames rejected", navigator.decodeCounters().totalRejected());
+      stat.add("ECU status age s", age);
+    });
+    updater.add("emergency stop", [&](diagnostic_updater::DiagnosticStatusWrapper& stat) {
+      const tractor_coop_nav::EmergencyStopLatch& l = navigator.emergencyStopLatch();
+      if (l.engaged())
+        stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, l.holdText());
+      else
+        stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "released");
+      stat.add("engaged", l.engaged() ? "true" : "false");
+      stat.add("engagements", l.engagements());
+      stat.add("resumes", l.resumes());
+      stat.add("bus stop sources", l.busStopSources());
+    });
+    bool journaled_done = false;
+
     ros::Timer timer = nh.createTimer(ros::Duration(o.control_period), [&](const ros::TimerEvent& ev) {
       const ros::Time now = ev.current_expected;
       navigator.tick(now.toSec());
@@ -183,6 +272,27 @@ int main(int argc, char** argv) {
           }
         }
       }
+
+      // A finished job is journaled as completed: a restart for a new job does not resume it.
+      if (journal && s.route_done && !journaled_done) {
+        progress.completed = true;
+        ++progress.sequence;
+        try {
+          journal->record(progress);
+          journaled_done = true;
+        } catch (const tractor_coop::InvalidInput& e) {
+          ROS_ERROR_THROTTLE(5.0, "navigator %s: completion not journaled: %s", id.c_str(), e.what());
+        }
+      }
+      const tractor_coop_msgs::EmergencyStopState e = estopMessage(now);
+      if (e.engaged != last_estop.engaged || e.engagements != last_estop.engagements ||
+          e.resumes != last_estop.resumes || e.bus_stop_sources != last_estop.bus_stop_sources ||
+          (now - last_estop_publish).toSec() >= 1.0 || now < last_estop_publish) {
+        estop_pub.publish(e);
+        last_estop = e;
+        last_estop_publish = now;
+      }
+      updater.update();
 
       geometry_msgs::TransformStamped t;
       t.header.stamp = now;

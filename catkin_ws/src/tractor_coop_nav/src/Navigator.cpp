@@ -41,6 +41,7 @@ Navigator::Navigator(const NavigatorOptions& options, const TractorRoute& route,
         can::DecoderOptions d;
         d.own_address = options.own_address;
         d.accepted_sources = {options.ecu_address};
+        d.any_source_pgns = {can::kPgnStopAllImplementOperations};  // a stop switch anywhere on the bus
         return d;
       }()) {
   updateState();
@@ -66,6 +67,14 @@ void Navigator::onCooperation(const CooperationCommand& c) {
 
 void Navigator::setLocalHold(const std::string& reason) { local_hold_ = reason; }
 
+void Navigator::emergencyStop(const std::string& source, const std::string& reason, double now) {
+  estop_.engage(source, reason, now);
+}
+
+bool Navigator::resumeEmergencyStop(const std::string& source, std::string* why) {
+  return estop_.resume(source, why);
+}
+
 void Navigator::readBus() {
   can_frame frame;
   while (bus_.receive(frame, std::chrono::milliseconds(0))) {
@@ -73,6 +82,12 @@ void Navigator::readBus() {
     if (!r.ok()) continue;  // counted by the decoder, never applied
     const std::uint32_t pgn = can::pgnOf(r.frame->message);
     ++rx_pgn_[pgn];
+    if (const auto* e = std::get_if<can::StopAllImplementOperations>(&r.frame->message)) {
+      // Not applied to anything but the latch: a stop switch anywhere stops this tractor.
+      if (e->state != can::ImplementOperations::kNotAvailable) estop_.busStopSwitch(r.frame->id.source, e->stops(), now_);
+      continue;
+    }
+    if (r.frame->id.source == options_.ecu_address) last_ecu_frame_ = now_;
     if (const auto* w = std::get_if<can::WheelBasedSpeedDistance>(&r.frame->message)) {
       ecu_speed_ = w->direction == can::MachineDirection::kReverse ? -w->speed : w->speed;
     } else if (const auto* g = std::get_if<can::GuidanceMachineInfo>(&r.frame->message)) {
@@ -92,13 +107,16 @@ void Navigator::send(const can::IsoMessage& m) {
 }
 
 void Navigator::tick(double now) {
+  now_ = now;
   readBus();
   const double dt = ticked_ ? std::max(0.0, now - last_tick_) : 0.0;
   last_tick_ = now;
   ticked_ = true;
 
   std::string hold;
-  if (!have_pose_) {
+  if (estop_.engaged()) {
+    hold = estop_.holdText();
+  } else if (!have_pose_) {
     hold = "no pose estimate";
   } else if (now - pose_stamp_ > options_.pose_timeout) {
     hold = "pose estimate stale";
@@ -132,6 +150,15 @@ void Navigator::tick(double now) {
   }
   send(steer);
   send(speed);
+  // Every cycle (ISO 11783-7 asks for 1 s; 100 ms makes the ECU stop within one cycle): the ECU
+  // brakes at once on "stop" and only the navigator's "permit" releases it.
+  can::StopAllImplementOperations stop_switch;
+  const bool stop = estop_.engaged();
+  if (stop && !sent_stop_) ++stop_transitions_;
+  sent_stop_ = stop;
+  stop_switch.transition_count = stop_transitions_;
+  stop_switch.state = stop ? can::ImplementOperations::kStop : can::ImplementOperations::kPermit;
+  send(stop_switch);
   state_.status = hold;
   updateState();
 }

@@ -1,13 +1,20 @@
 // tractor_coop_server (RT2): the cooperation server. Gets RT1's state over the authenticated link
 // and RT2's locally, runs the core's turning cooperation at a fixed rate (CooperationServer), sends
 // RT1's command over the link and RT2's on the local topic, and publishes the safety status. Works
-// on wall time and on the lock-step sim clock (SimAcknowledger after each cycle).
+// on wall time and on the lock-step sim clock (SimAcknowledger after each cycle). Relays the
+// emergency stop between RT2's navigator (estop_state in, estop / estop_resume out) and RT1
+// (EstopRelay: the command's estop bits out, RT1's state flags in); docs/faults.md.
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/ros.h>
 
 #include <mutex>
 
+#include "tractor_coop_link/EstopRelay.hpp"
 #include "tractor_coop_link_ros/Conversions.hpp"
 #include "tractor_coop_link_ros/LinkEndpoint.hpp"
+#include "tractor_coop_msgs/EmergencyStop.h"
+#include "tractor_coop_msgs/EmergencyStopResume.h"
+#include "tractor_coop_msgs/EmergencyStopState.h"
 #include "tractor_coop_msgs/SafetyStatus.h"
 #include "tractor_coop_ros/Job.hpp"
 #include "tractor_coop_ros/Params.hpp"
@@ -56,7 +63,41 @@ int main(int argc, char** argv) {
     tractor_coop_ros::SimAcknowledger ack(nh, so.period);
     const tractor_coop_server::PassTable rt1_passes(job.route("scenario_file", "rt1"));
 
+    // Emergency stop relay (RT2's latch <-> RT1 over the link), on the link thread and ROS callbacks.
+    std::mutex estop_mutex;
+    tractor_coop::EstopRelay estop_relay;
+    tractor_coop_msgs::EmergencyStopState rt2_estop;  // last reported by RT2's navigator
+    ros::Publisher estop_pub = nh.advertise<tractor_coop_msgs::EmergencyStop>("estop", 10);
+    ros::Publisher resume_pub = nh.advertise<tractor_coop_msgs::EmergencyStopResume>("estop_resume", 10);
+    const auto actOnPeerEstop = [&](tractor_coop::EstopAction a) {
+      if (a == tractor_coop::EstopAction::Engage) {
+        tractor_coop_msgs::EmergencyStop e;
+        e.header.stamp = ros::Time::now();
+        e.source = "link " + peer;
+        e.reason = "emergency stop on " + peer;
+        estop_pub.publish(e);
+        ROS_ERROR("server: emergency stop on %s: stopping %s", peer.c_str(), self.c_str());
+      } else if (a == tractor_coop::EstopAction::Resume) {
+        tractor_coop_msgs::EmergencyStopResume r;
+        r.header.stamp = ros::Time::now();
+        r.source = "link " + peer;
+        resume_pub.publish(r);
+        ROS_WARN("server: emergency stop resumed on %s: resuming %s", peer.c_str(), self.c_str());
+      }
+    };
+    ros::Subscriber estop_state_sub = nh.subscribe<tractor_coop_msgs::EmergencyStopState>(
+        "estop_state", 10, [&](const tractor_coop_msgs::EmergencyStopState::ConstPtr& m) {
+          std::lock_guard<std::mutex> lock(estop_mutex);
+          rt2_estop = *m;
+          estop_relay.local(m->engaged, m->resumes, ros::WallTime::now().toSec());
+        });
+
     endpoint.onState([&](const tractor_coop_lcm::tractor_state_t& s) {
+      {
+        std::lock_guard<std::mutex> lock(estop_mutex);
+        actOnPeerEstop(estop_relay.incoming({(s.flags & tractor_coop_lcm::tractor_state_t::FLAG_ESTOP) != 0,
+                                             (s.flags & tractor_coop_lcm::tractor_state_t::FLAG_ESTOP_RESUME) != 0}));
+      }
       tractor_coop_msgs::TractorState m = tractor_coop_link_ros::fromLcm(s, peer, frame);
       tractor_coop::TractorObservation o = tractor_coop_link_ros::toObservation(m);
       rt1_passes.fill(o);  // the wire has no pass geometry; republish it filled in
@@ -76,6 +117,10 @@ int main(int argc, char** argv) {
     std::mutex publish_mutex;
     endpoint.onStopChange([&](bool stop, const std::string& state) {
       if (!stop) return;
+      {
+        std::lock_guard<std::mutex> lock(estop_mutex);
+        estop_relay.peerLost();  // never resumes; RT1 still e-stopped when the link returns engages RT2 again
+      }
       std::lock_guard<std::mutex> lock(publish_mutex);
       tractor_coop::CooperationCommand hold;
       hold.stop = true;
@@ -93,6 +138,41 @@ int main(int argc, char** argv) {
     ros::Time::waitForValid();
     std::string last_hold;
     tractor_coop::CoopStep last_step = tractor_coop::CoopStep::Formation;
+    // /diagnostics "cooperation": the safety model's view, who waits and why, the e-stop relay.
+    tractor_coop_server::ServerCycle last_cycle;
+    diagnostic_updater::Updater updater(nh, pnh);
+    updater.setHardwareID(self + " cooperation server");
+    updater.add("cooperation", [&](diagnostic_updater::DiagnosticStatusWrapper& stat) {
+      const tractor_coop_server::ServerCycle& c = last_cycle;
+      bool rt2_engaged = false, peer_engaged = false;
+      std::string rt2_source;
+      {
+        std::lock_guard<std::mutex> lock(estop_mutex);
+        rt2_engaged = rt2_estop.engaged;
+        rt2_source = rt2_estop.source;
+        peer_engaged = estop_relay.peerEngaged();
+      }
+      if (rt2_engaged || peer_engaged)
+        stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR,
+                     std::string("emergency stop on ") + (rt2_engaged ? self : peer));
+      else if (!c.hold_reason.empty())
+        stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "holding both: " + c.hold_reason);
+      else if (c.rt1.stop || c.rt2.stop)
+        stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "cooperating (one waits)");
+      else
+        stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "cooperating");
+      stat.add("safety model", tractor_coop::toString(server.cooperationOptions().model));
+      stat.add("zone distance m", c.cooperated ? c.status.zone_distance : std::numeric_limits<double>::quiet_NaN());
+      stat.add("zone limit m", server.cooperationOptions().zoneLimit());
+      stat.add("coop step", c.cooperated ? tractor_coop::toString(c.status.step) : std::string("-"));
+      stat.add("rt1 waits", c.rt1.stop ? c.rt1.wait_reason : std::string(""));
+      stat.add("rt2 waits", c.rt2.stop ? c.rt2.wait_reason : std::string(""));
+      stat.add("hold reason", c.hold_reason);
+      stat.add("link ok", c.link_ok ? "true" : "false");
+      stat.add("estop " + self, rt2_engaged ? "engaged (" + rt2_source + ")" : std::string("released"));
+      stat.add("estop " + peer, peer_engaged ? "engaged" : "released");
+    });
+
     ros::Timer timer = nh.createTimer(ros::Duration(so.period), [&](const ros::TimerEvent& ev) {
       const ros::Time now = ev.current_real.isZero() ? ros::Time::now() : ev.current_real;
       std::lock_guard<std::mutex> publish_lock(publish_mutex);
@@ -101,7 +181,15 @@ int main(int argc, char** argv) {
         std::lock_guard<std::mutex> lock(mutex);
         c = server.cycle(now.toSec(), !endpoint.stopRequired());
       }
-      endpoint.sendCommand(tractor_coop_link_ros::toLcm(c.rt1, static_cast<std::int64_t>(now.toNSec())));
+      tractor_coop_lcm::coop_command_t rt1_command = tractor_coop_link_ros::toLcm(c.rt1, static_cast<std::int64_t>(now.toNSec()));
+      {
+        std::lock_guard<std::mutex> lock(estop_mutex);
+        const tractor_coop::EstopSignal e = estop_relay.outgoing(ros::WallTime::now().toSec());
+        rt1_command.estop = static_cast<std::int8_t>((e.engaged ? +tractor_coop_lcm::coop_command_t::ESTOP_ENGAGED : 0) |
+                                                     (e.resume ? +tractor_coop_lcm::coop_command_t::ESTOP_RESUME : 0));
+      }
+      endpoint.sendCommand(rt1_command);
+      last_cycle = c;
       rt1_cmd_pub.publish(tractor_coop_link_ros::toMessage(c.rt1, "rt1", now));
       rt2_cmd_pub.publish(tractor_coop_link_ros::toMessage(c.rt2, "rt2", now));
 
@@ -130,6 +218,7 @@ int main(int argc, char** argv) {
         ROS_INFO("server: %s -> %s", tractor_coop::toString(last_step).c_str(), tractor_coop::toString(c.status.step).c_str());
         last_step = c.status.step;
       }
+      updater.update();
       ack.done(ev.current_expected);
     });
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 
 #include "tractor_coop_can/CanDriver.hpp"
@@ -37,7 +38,10 @@ struct EcuStubOptions {
 /// sources are rejected and counted (counters()), never applied. Stops the tractor (plant
 /// emergency stop) while either command is missing or older than command_timeout, while the
 /// brake is commanded on and while the engine is stopped; it drives again as soon as both commands
-/// are fresh and nothing else holds it. Time is the plant's own clock, so runs are deterministic.
+/// are fresh and nothing else holds it. Emergency stop: a Stop All Implement Operations frame
+/// (PGN 0xFD02) saying stop, from any source, latches the stop (brakes at max_decel, bypassing the
+/// dead time) until the navigator sends "permit" while no source's stop is in force any more.
+/// Time is the plant's own clock, so runs are deterministic.
 class EcuStub {
  public:
   /// `bus` and `plant` must outlive the stub; `bus` must be open. Throws InvalidInput for bad options.
@@ -54,7 +58,11 @@ class EcuStub {
   bool commandsLost() const { return lost_; }
   /// True while the ECU holds the tractor (commands lost, brake on, engine stopped).
   bool holding() const { return holding_; }
-  /// Why the ECU holds: "commands lost", "brake on", "engine stopped" ("" while driving).
+  /// True while the emergency stop latch holds the tractor (see the class comment).
+  bool emergencyStopped() const { return estop_; }
+  /// Source address of the stop frame that engaged the latch (valid while emergencyStopped()).
+  std::uint8_t emergencyStopSource() const { return estop_source_; }
+  /// Why the ECU holds: "emergency stop", "commands lost", "brake on", "engine stopped" ("" while driving).
   std::string holdReason() const;
   /// Plant time of the newest valid navigator command, s; < 0 before the first.
   double lastValidCommandTime() const { return std::max(last_guidance_, last_speed_); }
@@ -68,7 +76,8 @@ class EcuStub {
   std::uint64_t statusCyclesSent() const { return status_cycles_; }
 
  private:
-  void apply(const IsoMessage& message, double now);
+  void apply(const IsoMessage& message, std::uint8_t source, double now);
+  void applyStopSwitch(const StopAllImplementOperations& m, std::uint8_t source);
   void sendStatus();
   void send(const IsoMessage& message);
 
@@ -86,6 +95,13 @@ class EcuStub {
   bool lost_ = true;
   bool holding_ = true;
   bool reverse_ = false;  ///< last direction of travel, reported while standing
+  struct StopSwitch {
+    bool stop = false;             ///< this source's stop is in force
+    std::uint8_t transitions = 0;  ///< its last transition count
+  };
+  std::map<std::uint8_t, StopSwitch> stop_switches_;  ///< per source address
+  bool estop_ = false;
+  std::uint8_t estop_source_ = 0;
   std::uint64_t status_cycles_ = 0;
 };
 

@@ -45,6 +45,9 @@ struct DecoderOptions {
   std::uint8_t own_address = kGlobalAddress;
   /// Accepted source addresses; empty = any (a receiver of commands should name its commander).
   std::set<std::uint8_t> accepted_sources;
+  /// PGNs accepted from any source despite accepted_sources: the stop switch message (PGN 0xFD02),
+  /// which any control function with a stop switch may send (a physical e-stop ECU on the bus).
+  std::set<std::uint32_t> any_source_pgns;
 };
 
 /// A successfully decoded frame: who sent it to whom, and the message.

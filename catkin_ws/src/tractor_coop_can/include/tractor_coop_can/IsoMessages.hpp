@@ -24,6 +24,8 @@ constexpr std::uint32_t kPgnMachineSelectedSpeedCmd = 0xFD43;  ///< 64835, PDU2
 constexpr std::uint32_t kPgnWheelBasedSpeedDistance = 0xFE48;  ///< 65096, PDU2
 constexpr std::uint32_t kPgnTractorFunctionCommand = 0xFF20;   ///< Proprietary B, ours
 constexpr std::uint32_t kPgnTractorFunctionStatus = 0xFF21;    ///< Proprietary B, ours
+/// All Implements Stop Operations Switch State (ISO 11783-7, the ISOBUS shortcut button), PDU2.
+constexpr std::uint32_t kPgnStopAllImplementOperations = 0xFD02;  ///< 64770
 
 /// Source addresses on the tractor bus (our choice; docs/can.md): the tractor ECU and the navigator
 /// (first address of the self-configurable range).
@@ -132,9 +134,26 @@ struct TractorFunctionStatus : TractorFunctions {
   static constexpr std::uint8_t kDefaultPriority = 6;
 };
 
+/// SPN 5140 "Stop all implement operations" (2 bits): 0 stop, 1 permit, 2 error, 3 not available.
+enum class ImplementOperations : std::uint8_t { kStop = 0, kPermit = 1, kError = 2, kNotAvailable = 3 };
+
+/// All Implements Stop Operations Switch State (PGN 0xFD02), broadcast by any control function with
+/// a stop switch (ISOBUS shortcut button, the navigator's emergency stop): every receiver goes to its
+/// safe state on kStop. transition_count counts the sender's permit -> stop transitions since power
+/// up, so a receiver that sees it rise without having seen the stop knows it missed one.
+struct StopAllImplementOperations {
+  static constexpr std::uint32_t kPgn = kPgnStopAllImplementOperations;
+  static constexpr std::uint8_t kDefaultPriority = 3;
+  std::uint8_t transition_count = 0;                        ///< byte 6
+  ImplementOperations state = ImplementOperations::kNotAvailable;  ///< byte 7 bits 0-1
+  /// kStop and kError both stop (fail safe); kNotAvailable says nothing.
+  bool stops() const { return state == ImplementOperations::kStop || state == ImplementOperations::kError; }
+};
+
 /// Any message the codec knows.
 using IsoMessage = std::variant<GuidanceSystemCommand, GuidanceMachineInfo, MachineSelectedSpeedCommand,
-                                WheelBasedSpeedDistance, TractorFunctionCommand, TractorFunctionStatus>;
+                                WheelBasedSpeedDistance, TractorFunctionCommand, TractorFunctionStatus,
+                                StopAllImplementOperations>;
 
 /// Wire scaling constants of ISO 11783-7 / J1939 (per bit, offset).
 constexpr double kCurvatureKmPerBit = 0.25;     ///< km^-1 per bit
@@ -150,6 +169,7 @@ Payload encodePayload(const MachineSelectedSpeedCommand& m);
 Payload encodePayload(const WheelBasedSpeedDistance& m);
 Payload encodePayload(const TractorFunctionCommand& m);
 Payload encodePayload(const TractorFunctionStatus& m);
+Payload encodePayload(const StopAllImplementOperations& m);
 
 /// Payload decoders: return nullopt and set *problem (if given) when a value is outside its
 /// valid range (J1939 error/not-available codes in a data field, reserved enum values).
@@ -160,6 +180,8 @@ std::optional<MachineSelectedSpeedCommand> decodeMachineSelectedSpeedCommand(con
 std::optional<WheelBasedSpeedDistance> decodeWheelBasedSpeedDistance(const Payload& p, std::string* problem = nullptr);
 std::optional<TractorFunctionCommand> decodeTractorFunctionCommand(const Payload& p, std::string* problem = nullptr);
 std::optional<TractorFunctionStatus> decodeTractorFunctionStatus(const Payload& p, std::string* problem = nullptr);
+std::optional<StopAllImplementOperations> decodeStopAllImplementOperations(const Payload& p,
+                                                                           std::string* problem = nullptr);
 
 /// Curvature conversions at the CAN boundary: REP 103 1/m (+ left) <-> ISO raw (+ right, km^-1).
 /// toIsoCurvatureRaw rounds to the nearest 0.25 km^-1 and throws InvalidInput (naming `name`)

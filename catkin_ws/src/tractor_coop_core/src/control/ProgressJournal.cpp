@@ -66,7 +66,8 @@ std::string body(const ProgressRecord& r) {
       << "route_fingerprint " << r.route_fingerprint << '\n'
       << "segment_index " << r.segment_index << '\n'
       << "arc_length " << s << '\n'
-      << "sequence " << r.sequence << '\n';
+      << "sequence " << r.sequence << '\n'
+      << "completed " << (r.completed ? 1 : 0) << '\n';
   return out.str();
 }
 
@@ -187,6 +188,11 @@ std::optional<ProgressRecord> ProgressJournal::load() const {
       have[3] = !v.empty() && end != nullptr && *end == '\0';
     } else if (key == "sequence") {
       have[4] = static_cast<bool>(kv >> r.sequence);
+    } else if (key == "completed") {  // optional: journals written before it existed are not completed
+      int c = -1;
+      kv >> c;
+      if (c != 0 && c != 1) fail("completed must be 0 or 1");
+      r.completed = c == 1;
     } else {
       fail("unknown key '" + key + "'");
     }
@@ -209,6 +215,26 @@ std::optional<ProgressRecord> ProgressJournal::loadFor(const std::string& tracto
               "was written for another plan than this one (" + std::to_string(fingerprint) +
                   "); delete it to start the job from the beginning");
   return r;
+}
+
+std::optional<ProgressRecord> ProgressJournal::resumeFor(const std::string& tractor_id, std::uint64_t fingerprint,
+                                                         std::string* ignored) const {
+  auto r = load();
+  if (!r) return r;
+  if (r->tractor_id != tractor_id) return loadFor(tractor_id, fingerprint);  // throws, naming tractor_id
+  std::string why;
+  if (r->route_fingerprint != fingerprint) {
+    why = "progress journal " + path_ + " was written for another plan (route_fingerprint " +
+          std::to_string(r->route_fingerprint) + ", this plan " + std::to_string(fingerprint) +
+          "): not resumed, the job starts from the beginning";
+  } else if (r->completed) {
+    why = "progress journal " + path_ + " records a completed job (sequence " + std::to_string(r->sequence) +
+          "): not resumed, the job starts from the beginning";
+  } else {
+    return r;
+  }
+  if (ignored) *ignored = why;
+  return std::nullopt;
 }
 
 void ProgressJournal::record(const ProgressRecord& record) {

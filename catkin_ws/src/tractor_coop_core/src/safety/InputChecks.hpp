@@ -18,7 +18,7 @@ namespace safety_detail {
 
 /// The condition TractorFootprint::validate enforces; NaN fails every comparison, the sum rejects inf.
 inline bool footprintOk(const TractorFootprint& fp) {
-  return fp.l_width > 0.0 && std::isfinite(fp.l_width) && fp.l_front >= 0.0 && std::isfinite(fp.l_front) &&
+  return fp.l_width > 0.0 && std::isfinite(fp.l_width) && fp.l_front > 0.0 && std::isfinite(fp.l_front) &&
          fp.l_rear >= 0.0 && std::isfinite(fp.l_rear) && fp.l_front + fp.l_rear > 0.0;
 }
 

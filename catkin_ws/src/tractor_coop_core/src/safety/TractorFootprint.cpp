@@ -17,6 +17,12 @@ void TractorFootprint::validate(const std::string& name) const {
   if (!(l_front + l_rear > 0.0)) {
     failInput(prefix + "l_front + " + prefix + "l_rear", formatValue(l_front + l_rear), "must be > 0 (zone has no length)");
   }
+  // Eq. 3-12 measure the zone's front edge from base_link (the rear axle): l_front = 0 would leave
+  // the whole tractor ahead of its rear axle, engine and front wheels, outside its own zone.
+  if (!(l_front > 0.0)) {
+    failInput(prefix + "l_front", formatValue(l_front),
+              "must be > 0 (the zone must reach beyond the tractor's front, measured from the rear axle)");
+  }
 }
 
 TractorFootprint TractorFootprint::fromYaml(const YamlReader& r) {

@@ -145,6 +145,35 @@ TEST_F(ProgressJournalTest, LoadForRejectsAnotherTractorOrPlan) {
   }
 }
 
+TEST_F(ProgressJournalTest, CompletedOrOtherPlanIsNotResumedButAnotherTractorIsAnError) {
+  ProgressJournal journal(file_);
+  ProgressRecord r = sample(7);
+  journal.record(r);
+  std::string why;
+  ASSERT_TRUE(journal.resumeFor("rt1", r.route_fingerprint, &why).has_value());  // unfinished: resumed
+  EXPECT_EQ(why, "");
+  EXPECT_FALSE(journal.resumeFor("rt1", r.route_fingerprint + 1, &why).has_value());
+  EXPECT_NE(why.find("another plan"), std::string::npos) << why;
+  r.completed = true;
+  ++r.sequence;
+  journal.record(r);
+  EXPECT_TRUE(journal.load()->completed);  // round trip of the flag
+  why.clear();
+  EXPECT_FALSE(journal.resumeFor("rt1", r.route_fingerprint, &why).has_value());
+  EXPECT_NE(why.find("completed job"), std::string::npos) << why;
+  EXPECT_THROW(journal.resumeFor("rt2", r.route_fingerprint), InvalidInput);
+  // A journal written before the flag existed (no completed line) loads as not completed.
+  const std::string old = "tractor_coop_progress 1\ntractor_id rt1\nroute_fingerprint 5\nsegment_index 1\n"
+                          "arc_length 2.5\nsequence 3\n";
+  std::uint64_t h = 14695981039346656037ULL;
+  for (unsigned char c : old) h = (h ^ c) * 1099511628211ULL;
+  char sum[40];
+  std::snprintf(sum, sizeof(sum), "checksum %016llx\n", static_cast<unsigned long long>(h));
+  writeAll(file_, old + sum);
+  ASSERT_TRUE(journal.resumeFor("rt1", 5).has_value());
+  EXPECT_FALSE(journal.load()->completed);
+}
+
 TEST_F(ProgressJournalTest, ClearStartsOver) {
   ProgressJournal journal(file_);
   journal.record(sample(3));

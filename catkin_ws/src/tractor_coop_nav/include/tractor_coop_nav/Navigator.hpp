@@ -12,6 +12,7 @@
 #include "tractor_coop_core/control/RouteFollower.hpp"
 #include "tractor_coop_core/coop/Observation.hpp"
 #include "tractor_coop_core/planning/Trajectory.hpp"
+#include "tractor_coop_nav/EmergencyStopLatch.hpp"
 
 namespace tractor_coop_nav {
 
@@ -58,8 +59,15 @@ class Navigator {
   void onPose(const tractor_coop::Pose2& estimate, double stamp);
   /// A command from the cooperation layer (or the link watchdog).
   void onCooperation(const tractor_coop::CooperationCommand& command);
-  /// Holds the tractor for a local reason (e-stop, GNSS degraded) until released with "".
+  /// Holds the tractor for a local reason (GNSS degraded, ...) until released with "".
   void setLocalHold(const std::string& reason);
+  /// Engages the emergency stop latch (EmergencyStopLatch): from the next tick the navigator
+  /// commands standstill and sends Stop All Implement Operations "stop" (PGN 0xFD02) to the ECU,
+  /// which brakes at once; nothing moves until resumeEmergencyStop().
+  void emergencyStop(const std::string& source, const std::string& reason, double now);
+  /// The explicit resume: true if released (the job continues where it was); false with `why`.
+  bool resumeEmergencyStop(const std::string& source, std::string* why = nullptr);
+  const EmergencyStopLatch& emergencyStopLatch() const { return estop_; }
 
   /// One control cycle at time `now` (s): reads the ECU's frames, computes and sends the commands.
   void tick(double now);
@@ -70,6 +78,8 @@ class Navigator {
   const std::map<std::uint32_t, std::uint64_t>& receivedPerPgn() const { return rx_pgn_; }
   const std::map<std::uint32_t, std::uint64_t>& sentPerPgn() const { return tx_pgn_; }
   const tractor_coop::can::DecodeCounters& decodeCounters() const { return decoder_.counters(); }
+  /// Time of the last frame from the ECU (s, tick clock); < 0 before the first.
+  double lastEcuFrameTime() const { return last_ecu_frame_; }
 
  private:
   void readBus();
@@ -94,6 +104,11 @@ class Navigator {
   bool coop_stop_ = false;
   std::string coop_reason_;
   std::string local_hold_;
+  EmergencyStopLatch estop_;
+  bool sent_stop_ = false;               // last stop switch state sent (for the transition count)
+  std::uint8_t stop_transitions_ = 0;    // permit -> stop transitions sent (PGN 0xFD02 byte 6)
+  double last_ecu_frame_ = -1.0;
+  double now_ = 0.0;                     // time of the tick being processed
   NavigatorState state_;
   std::map<std::uint32_t, std::uint64_t> rx_pgn_;
   std::map<std::uint32_t, std::uint64_t> tx_pgn_;

@@ -18,6 +18,7 @@ struct ProgressRecord {
   std::size_t segment_index = 0;       ///< segment of the route reached
   double arc_length = 0.0;             ///< s reached within that segment, m (TrajectoryPoint::s)
   std::uint64_t sequence = 0;          ///< increases with every record; tells a newer record apart
+  bool completed = false;              ///< the route was driven to its end: never resume from this record
 
   /// Throws InvalidInput naming `name`.<field> for an empty id, a non-finite or negative arc length.
   void validate(const std::string& name) const;
@@ -55,6 +56,12 @@ class ProgressJournal {
   /// load(), then checks the record belongs to `tractor_id` and `fingerprint`; a mismatch is an
   /// InvalidInput naming the file (a journal of another tractor or plan: delete it to start over).
   std::optional<ProgressRecord> loadFor(const std::string& tractor_id, std::uint64_t fingerprint) const;
+  /// What a starting navigator resumes from: the record when it belongs to `tractor_id`, to this plan
+  /// (`fingerprint`) and the job is not completed; nullopt otherwise. A completed job or another
+  /// plan's journal is not an error (a new job starts from the beginning; `ignored` says why, for the
+  /// log); another tractor's journal is (InvalidInput: two tractors configured with one file).
+  std::optional<ProgressRecord> resumeFor(const std::string& tractor_id, std::uint64_t fingerprint,
+                                          std::string* ignored = nullptr) const;
 
   /// Makes `record` durable before returning (InvalidInput naming the file on any I/O error).
   void record(const ProgressRecord& record);

@@ -1,0 +1,175 @@
+#!/usr/bin/env bash
+# Emergency stop in the full two-tractor stack (issue 9; docs/faults.md), on the short job
+# config/scenarios/test_short_pair.yaml through launch/sim_pair.launch (scripts/lib/fault_harness.py):
+#  - before: /diagnostics carries CAN (both navigators), ECU (both stubs), link (client and the
+#    server's side) and cooperation, all OK;
+#  - mid-pass, the operator publishes an e-stop on RT2 only (/rt2/estop): both tractors' ground-truth
+#    speeds reach 0 within the braking time v / max_decel plus the relay latency (RT1 hears of it over
+#    the authenticated link), both report "emergency stop", /diagnostics says so (ERROR);
+#  - they stay still for 20 s of sim time (no resume by silence);
+#  - the explicit resume is published on RT1 only (/rt1/estop_resume): both move again, the job
+#    completes, no collision, every swath covered once (metrics.json).
+# Usage: estop_test.sh <junit.xml>
+set -u
+OUT=$(realpath -m "${1:-/tmp/estop_test.xml}")
+HERE=$(cd "$(dirname "$0")" && pwd)
+REPO=$(cd "$HERE/.." && pwd)
+export PATH=/usr/sbin:/usr/bin:/sbin:/bin:$PATH
+
+if ! rospack find tractor_coop_nav > /dev/null 2>&1; then
+  for ws in "${TCOOP_WS:-}" "$REPO/catkin_ws"; do
+    [ -n "$ws" ] && [ -f "$ws/devel/setup.bash" ] && { set +u; source "$ws/devel/setup.bash"; set -u; break; }
+  done
+fi
+
+exec /usr/bin/python3 - "$OUT" "$REPO" <<'PY'
+import os
+import sys
+import time
+
+out_file, repo = sys.argv[1], sys.argv[2]
+sys.path.insert(0, os.path.join(repo, "scripts", "lib"))
+import yaml  # noqa: E402
+from fault_harness import Abort, PairRun, Report, run_test  # noqa: E402
+
+HOLD_S = 20.0         # sim seconds both must stay still while e-stopped
+RELAY_LATENCY = 0.5   # s sim: RT2 navigator tick + server cycle + link + RT1 navigator tick + ECU cycle
+
+
+def max_decel(rt):
+    with open(os.path.join(repo, "config", "tractors", rt + ".yaml")) as f:
+        return float(yaml.safe_load(f)["vehicle"]["max_decel"])
+
+
+def diag_levels(run, since_wall):
+    """{status name: latest level} of /diagnostics after since_wall (call under the lock)."""
+    latest = {}
+    for w, arr in run.extra.get("/diagnostics", []):
+        if w < since_wall:
+            continue
+        for st in arr.status:
+            latest[st.name] = (st.level, st.message)
+    return latest
+
+
+def find(levels, *words):
+    """The (name, level, message) of the first status whose name holds every word."""
+    for name, (level, msg) in sorted(levels.items()):
+        if all(w in name for w in words):
+            return name, level, msg
+    return None
+
+
+def body(run):
+    from diagnostic_msgs.msg import DiagnosticArray
+    from tractor_coop_msgs.msg import EmergencyStop, EmergencyStopResume, EmergencyStopState
+    rep = run.report
+    run.start()
+    run.subscribe("/diagnostics", DiagnosticArray)
+    for rt in run.TRACTORS:
+        run.subscribe("/%s/estop_state" % rt, EmergencyStopState)
+
+    # ---- diagnostics while working -----------------------------------------------------------
+    run.wait_mid_pass("rt2", fraction=0.3)
+    wall0 = time.monotonic()
+    expected_ok = [("CAN", "rt1", "navigator"), ("CAN", "rt2", "navigator"), ("ECU", "rt1"), ("ECU", "rt2"),
+                   ("link rt1 -> rt2",), ("link rt2 -> rt1",), ("cooperation",)]
+    run.wait_for(lambda: all(find(diag_levels(run, wall0), *w) for w in expected_ok), 20.0)
+    with run.lock:
+        levels = diag_levels(run, wall0)
+    for words in expected_ok:
+        f = find(levels, *words)
+        rep.check("diag_ok_" + "_".join(w.replace(" ", "").replace(">", "") for w in words),
+                  f is not None and f[1] == 0, "status %s: %r (seen: %s)" % (words, f, sorted(levels)))
+
+    # ---- e-stop on RT2 only, mid-pass, both moving -------------------------------------------
+    ok = run.wait_for(lambda: all(run.truth[rt] and run.speed_at(rt, len(run.truth[rt]) - 1) > 0.6
+                                  for rt in run.TRACTORS), 60.0)
+    if not rep.check("both_moving", ok, "both tractors not driving > 0.6 m/s within 60 s"):
+        raise Abort()
+    with run.lock:
+        v0 = {rt: run.speed_at(rt, len(run.truth[rt]) - 1) for rt in run.TRACTORS}
+        t0 = run.clock[-1][1]
+    pub = run.publisher("/rt2/estop", EmergencyStop)
+    m = EmergencyStop()
+    m.source = "estop_test operator"
+    m.reason = "mid-pass e-stop"
+    pub.publish(m)
+    stops = {}
+    for rt in run.TRACTORS:
+        run.wait_for(lambda rt=rt: run.states[rt] and run.states[rt][-1][1].status.startswith("emergency stop"), 30.0)
+        end = time.monotonic() + 30.0
+        t_stop = None
+        while t_stop is None and time.monotonic() < end:
+            t_stop = run.stop_after(rt, t0, eps=0.02, hold=1.0)
+            if t_stop is None:
+                run.wait_for(lambda: False, 0.2)  # polling the recorded ground truth
+        stops[rt] = t_stop
+        bound = v0[rt] / max_decel(rt) + (0.2 if rt == "rt2" else RELAY_LATENCY)
+        if t_stop is not None:
+            rep.measure("%s_time_to_standstill" % rt, t_stop - t0, "s sim (from %.2f m/s; bound %.2f s)" % (v0[rt], bound))
+        rep.check("%s_stops_within_braking_time" % rt, t_stop is not None and t_stop - t0 <= bound,
+                  "standstill %s s after the e-stop (bound %.2f s = %.2f m/s / %.2f m/s^2 + latency)" % (
+                      None if t_stop is None else "%.2f" % (t_stop - t0), bound, v0[rt], max_decel(rt)))
+        st = run.last_state(rt)
+        rep.check("%s_reports_emergency_stop" % rt, st is not None and st.stopped and st.status.startswith("emergency stop"),
+                  "state stopped=%r status=%r" % (st and st.stopped, st and st.status))
+    if None in stops.values():
+        raise Abort()
+
+    # ---- held: 20 s of sim time without movement; diagnostics say e-stop ----------------------
+    t_held = max(stops.values())
+    wall1 = time.monotonic()
+    ok = run.wait_for(lambda: run.clock and run.clock[-1][1] >= t_held + HOLD_S, 120.0)
+    rep.check("clock_runs_while_stopped", ok, "sim clock did not advance %.0f s while e-stopped" % HOLD_S)
+    for rt in run.TRACTORS:
+        again = run.moving_again_after(rt, stops[rt] + 0.5, eps=0.02)
+        rep.check("%s_stays_stopped" % rt, again is None or again > t_held + HOLD_S,
+                  "moved again at %s s, %.1f s after the stop, without a resume" % (again, (again or 0) - stops[rt]))
+    with run.lock:
+        levels = diag_levels(run, wall1)
+        estop_states = {rt: (run.extra["/%s/estop_state" % rt][-1][1] if run.extra["/%s/estop_state" % rt] else None)
+                        for rt in run.TRACTORS}
+    for rt in run.TRACTORS:
+        e = estop_states[rt]
+        rep.check("%s_estop_state_engaged" % rt, e is not None and e.engaged,
+                  "estop_state %r" % (None if e is None else (e.engaged, e.source)))
+        f = find(levels, "emergency stop", rt)
+        rep.check("%s_diag_estop_error" % rt, f is not None and f[1] == 2, "navigator e-stop status %r" % (f,))
+        f = find(levels, "ECU", rt)
+        rep.check("%s_diag_ecu_estop" % rt, f is not None and f[1] == 2 and "emergency" in f[2], "ECU status %r" % (f,))
+    f = find(levels, "cooperation")
+    rep.check("diag_cooperation_reports_estop", f is not None and f[1] == 2 and "emergency" in f[2],
+              "cooperation status %r" % (f,))
+    rep.measure("rt1_estop_source", estop_states["rt1"].source if estop_states["rt1"] else "-", "")
+
+    # ---- explicit resume on RT1 only: both move again, the job completes ----------------------
+    resume = run.publisher("/rt1/estop_resume", EmergencyStopResume)
+    r = EmergencyStopResume()
+    r.source = "estop_test operator"
+    resume.publish(r)
+    t_resume = run.sim_now()
+    for rt in run.TRACTORS:
+        ok = run.wait_for(lambda rt=rt: run.states[rt] and not run.states[rt][-1][1].status.startswith("emergency stop"),
+                          30.0)
+        rep.check("%s_released" % rt, ok, "%s still reports the e-stop 30 s after the resume" % rt)
+    end = time.monotonic() + 60.0
+    moving = {}
+    while len(moving) < 2 and time.monotonic() < end:
+        for rt in run.TRACTORS:
+            if rt not in moving:
+                t = run.moving_again_after(rt, t_resume, eps=0.1)
+                if t is not None:
+                    moving[rt] = t
+        run.wait_for(lambda: False, 0.2)  # polling the recorded ground truth
+    for rt in run.TRACTORS:
+        if rt in moving:
+            rep.measure("%s_moving_after_resume" % rt, moving[rt] - t_resume, "s sim")
+        rep.check("%s_moves_after_resume" % rt, rt in moving, "%s did not move within 60 s of the resume" % rt)
+    metrics = run.wait_done(240.0)
+    run.check_safe_and_covered(metrics)
+
+
+report = Report("estop_test", out_file)
+run_test(PairRun(report, repo, "estop"), body)
+PY

@@ -19,6 +19,7 @@
       <remap from="rt2/coop/command" to="coop/command"/>
       <remap from="rt1/state" to="peer/state"/>
       <remap from="rt1/coop/command" to="rt1_command"/>
+      <remap from="diagnostics" to="/diagnostics"/>  <!-- the link's status beside the others -->
     </node>
   </group>
 </launch>

@@ -13,6 +13,7 @@
       <param name="peer_id" value="rt2"/>
       <param name="lcm_url" value="$(arg lcm_url)"/>
       <param name="key_file" value="$(arg key_file)"/>
+      <remap from="diagnostics" to="/diagnostics"/>  <!-- the link's status beside the others -->
     </node>
   </group>
 </launch>

@@ -1,6 +1,7 @@
 // ecu_stub: the tractor ECU in simulation. Drives a VehiclePlant from the navigator's CAN commands
 // (loopback bus or SocketCAN), reports over CAN, and publishes the simulated GNSS/IMU pose.
 // Parameters and topics: docs/can.md.
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <ros/ros.h>
 #include <tractor_coop_msgs/EcuStatus.h>
@@ -115,6 +116,7 @@ class EcuStubNode {
     truth_pub_ = nh.advertise<geometry_msgs::PoseStamped>("ground_truth/pose", 10);
     status_pub_ = nh.advertise<tractor_coop_msgs::EcuStatus>("ecu/status", 10);
     timer_ = nh.createTimer(ros::Duration(o.cycle_period), &EcuStubNode::cycle, this);
+    setupDiagnostics();
     ROS_INFO("ecu_stub: %s bus '%s', ECU 0x%02X, navigator 0x%02X, command timeout %.3f s", o.driver.c_str(),
              o.bus.c_str(), o.ecu.ecu_address, o.ecu.navigator_address, o.ecu.command_timeout);
   }
@@ -139,6 +141,7 @@ class EcuStubNode {
     if (ecu_->holding() && hold_started_.isZero()) hold_started_ = event.current_expected;
     if (!ecu_->holding()) hold_started_ = ros::Time(0);
     was_lost_ = ecu_->commandsLost();
+    estopCycle();
     if (ecu_->statusCyclesSent() != status_cycles_) {
       status_cycles_ = ecu_->statusCyclesSent();
       publishStatus(event.current_expected);
@@ -169,6 +172,43 @@ class EcuStubNode {
     status_pub_.publish(msg);
   }
 
+  // Emergency stop log lines and /diagnostics "ECU" (command age, command-loss timeouts, e-stop).
+  void estopCycle() {
+    if (ecu_->commandsLost() && !lost_counted_ && had_commands_) ++command_timeouts_;
+    lost_counted_ = ecu_->commandsLost();
+    if (ecu_->emergencyStopped() != was_estop_) {
+      if (ecu_->emergencyStopped())
+        ROS_ERROR("ecu_stub: EMERGENCY STOP (stop switch of CAN 0x%02X): braking at max_decel", ecu_->emergencyStopSource());
+      else
+        ROS_WARN("ecu_stub: emergency stop released by the navigator's permit");
+      was_estop_ = ecu_->emergencyStopped();
+    }
+    updater_->update();
+  }
+
+  void setupDiagnostics() {
+    updater_ = std::make_unique<diagnostic_updater::Updater>();
+    updater_->setHardwareID("ecu_stub " + options_.bus);
+    updater_->add("ECU " + options_.bus, [this](diagnostic_updater::DiagnosticStatusWrapper& stat) {
+      const double age = last_command_ros_.isZero() ? -1.0 : (ros::Time::now() - last_command_ros_).toSec();
+      if (ecu_->emergencyStopped())
+        stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "emergency stop");
+      else if (ecu_->commandsLost())
+        stat.summary(had_commands_ ? diagnostic_msgs::DiagnosticStatus::ERROR : diagnostic_msgs::DiagnosticStatus::WARN,
+                     "commands lost");
+      else if (ecu_->holding())
+        stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "holding: " + ecu_->holdReason());
+      else
+        stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "driving on commands");
+      stat.add("command age s", age);
+      stat.add("command timeout s", options_.ecu.command_timeout);
+      stat.add("command timeouts", command_timeouts_);
+      stat.add("frames accepted", ecu_->counters().accepted);
+      stat.add("frames rejected", ecu_->counters().totalRejected());
+      stat.add("emergency stop", ecu_->emergencyStopped() ? "engaged" : "released");
+    });
+  }
+
   void publish(ros::Publisher& pub, const tractor_coop::Pose2& pose, const ros::Time& stamp) {
     geometry_msgs::PoseStamped msg;
     msg.header.stamp = stamp;
@@ -195,6 +235,10 @@ class EcuStubNode {
   std::uint64_t status_cycles_ = 0;
   bool was_lost_ = true;
   bool had_commands_ = false;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  std::uint64_t command_timeouts_ = 0;
+  bool lost_counted_ = true;
+  bool was_estop_ = false;
 };
 
 }  // namespace

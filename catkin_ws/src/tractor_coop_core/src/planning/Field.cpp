@@ -242,8 +242,6 @@ Field::Overshoot Field::overshoot(const Eigen::Vector2d& p) const {
 FieldSpec fieldSpecFromYaml(const YamlReader& field) {
   FieldSpec spec;
   const std::string type = field.getString("type");
-  spec.swath_width = field.getDouble("swath_width", spec.swath_width);
-  spec.headland_depth = field.getDouble("headland_depth", spec.headland_depth);
   if (type == "rectangle") {
     field.rejectUnknownKeys({"type", "row_length", "swaths", "width", "swath_width", "headland_depth"});
     spec.shape = FieldSpec::Shape::Rectangle;
@@ -277,6 +275,9 @@ FieldSpec fieldSpecFromYaml(const YamlReader& field) {
   } else {
     failInput(field.name("type"), type, "must be rectangle or polygon");
   }
+  // Required (no silent default): the implement width and the headland decide every pass and turn.
+  spec.swath_width = field.getDouble("swath_width");
+  spec.headland_depth = field.getDouble("headland_depth");
   return spec;
 }
 

@@ -68,6 +68,9 @@ def body(run):
     run.subscribe("/diagnostics", DiagnosticArray)
     for rt in run.TRACTORS:
         run.subscribe("/%s/estop_state" % rt, EmergencyStopState)
+    # Connected before they are needed: the first message must not wait for the connection.
+    pub = run.publisher("/rt2/estop", EmergencyStop)
+    resume = run.publisher("/rt1/estop_resume", EmergencyStopResume)
 
     # ---- diagnostics while working -----------------------------------------------------------
     run.wait_mid_pass("rt2", fraction=0.3)
@@ -89,12 +92,18 @@ def body(run):
         raise Abort()
     with run.lock:
         v0 = {rt: run.speed_at(rt, len(run.truth[rt]) - 1) for rt in run.TRACTORS}
-        t0 = run.clock[-1][1]
-    pub = run.publisher("/rt2/estop", EmergencyStop)
     m = EmergencyStop()
     m.source = "estop_test operator"
     m.reason = "mid-pass e-stop"
     pub.publish(m)
+    # The e-stop's time: when RT2's navigator latched it (its estop_state stamp, exact sim time);
+    # RT1's figure includes the relay over the link from there.
+    engaged = lambda: [e for _, e in run.extra["/rt2/estop_state"] if e.engaged]  # noqa: E731
+    if not rep.check("rt2_latches", run.wait_for(lambda: engaged(), 30.0), "no engaged estop_state from rt2"):
+        raise Abort()
+    with run.lock:
+        t0 = engaged()[0].engaged_at.to_sec()
+    rep.measure("estop_sim_time", t0, "s sim")
     stops = {}
     for rt in run.TRACTORS:
         run.wait_for(lambda rt=rt: run.states[rt] and run.states[rt][-1][1].status.startswith("emergency stop"), 30.0)
@@ -133,7 +142,7 @@ def body(run):
     for rt in run.TRACTORS:
         e = estop_states[rt]
         rep.check("%s_estop_state_engaged" % rt, e is not None and e.engaged,
-                  "estop_state %r" % (None if e is None else (e.engaged, e.source)))
+                  "estop_state %r" % ((None if e is None else (e.engaged, e.source)),))
         f = find(levels, "emergency stop", rt)
         rep.check("%s_diag_estop_error" % rt, f is not None and f[1] == 2, "navigator e-stop status %r" % (f,))
         f = find(levels, "ECU", rt)
@@ -144,7 +153,6 @@ def body(run):
     rep.measure("rt1_estop_source", estop_states["rt1"].source if estop_states["rt1"] else "-", "")
 
     # ---- explicit resume on RT1 only: both move again, the job completes ----------------------
-    resume = run.publisher("/rt1/estop_resume", EmergencyStopResume)
     r = EmergencyStopResume()
     r.source = "estop_test operator"
     resume.publish(r)

@@ -20,7 +20,7 @@ catkin_package(
 )
 
 # Marker building and the markers node's class: plain functions on ROS message types.
-add_library(${PROJECT_NAME} src/Markers.cpp src/CoopMarkers.cpp)
+add_library(${PROJECT_NAME} src/CoopMarkers.cpp src/Markers.cpp)
 target_include_directories(${PROJECT_NAME} PUBLIC include)
 target_link_libraries(${PROJECT_NAME} ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME} ${catkin_EXPORTED_TARGETS})

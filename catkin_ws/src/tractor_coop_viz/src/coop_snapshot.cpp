@@ -204,10 +204,10 @@ class History {
   std::deque<M> items_;
 };
 
-/// The stamp of an array's DELETEALL (buildMarkers puts the publishing time there).
+/// A MarkerArray by the stamp of its DELETEALL (coop_markers: the oldest tractor state it drew).
 struct StampedMarkers {
   std_msgs::Header header;
-  visualization_msgs::MarkerArray markers;
+  visualization_msgs::MarkerArray::ConstPtr markers;  // shared, not copied: arrays arrive at ~100 Hz wall
 };
 
 class Snapshotter : public QObject {
@@ -223,7 +223,7 @@ class Snapshotter : public QObject {
     // queue overflowing meanwhile would leave gaps in the history.
     buffer_nh_.setCallbackQueue(&buffer_queue_);
     markers_sub_ = buffer_nh_.subscribe<visualization_msgs::MarkerArray>(
-        o_.markers_topic, 20, [this](const visualization_msgs::MarkerArray::ConstPtr& m) { onMarkers(*m); });
+        o_.markers_topic, 20, [this](const visualization_msgs::MarkerArray::ConstPtr& m) { onMarkers(m); });
     status_sub_ = buffer_nh_.subscribe<tractor_coop_msgs::SafetyStatus>(
         o_.status_topic, 50, [this](const tractor_coop_msgs::SafetyStatus::ConstPtr& m) {
           std::lock_guard<std::mutex> lock(mutex_);
@@ -248,10 +248,10 @@ class Snapshotter : public QObject {
   }
 
  private:
-  void onMarkers(const visualization_msgs::MarkerArray& m) {
-    if (m.markers.empty()) return;
+  void onMarkers(const visualization_msgs::MarkerArray::ConstPtr& m) {
+    if (m->markers.empty()) return;
     std::lock_guard<std::mutex> lock(mutex_);
-    markers_.add({m.markers.front().header, m}, o_.buffer);
+    markers_.add({m->markers.front().header, m}, o_.buffer);
   }
 
   void onState(const std::string& id, const tractor_coop_msgs::TractorState& m) {
@@ -391,7 +391,7 @@ class Snapshotter : public QObject {
     if (s.stamp.isZero()) s.stamp = latestCommon();
     manager_->getFrameManager()->syncTime(s.stamp);
     const StampedMarkers* m = markers_.at(s.stamp);
-    replay_pub_.publish((m ? m : markers_.latest())->markers);
+    replay_pub_.publish(*(m ? m : markers_.latest())->markers);
     scene_.clear();
     for (const auto& id : o_.tractors) scene_[id] = poseAt(id, s.stamp);
     if (o_.fit) fitView(scene_);

@@ -212,7 +212,14 @@ struct StampedMarkers {
 
 class Snapshotter : public QObject {
  public:
-  ~Snapshotter() override { spinner_.stop(); }
+  // Everything that runs threads on the tf buffer goes before the buffer (rviz's FrameManager holds the
+  // listener): exiting while the job still publishes crashed otherwise.
+  ~Snapshotter() override {
+    spinner_.stop();
+    delete manager_;
+    delete panel_;
+    tf_listener_.reset();
+  }
 
   explicit Snapshotter(Options o)
       : o_(std::move(o)),
@@ -546,6 +553,11 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "coop_snapshot", ros::init_options::AnonymousName);
   const Options o = parse(argc, argv);
   QApplication app(argc, argv);
-  Snapshotter s(o);
-  return app.exec();
+  int code = 0;
+  {
+    Snapshotter s(o);
+    code = app.exec();
+  }
+  ros::shutdown();
+  return code;
 }

@@ -6,7 +6,8 @@
 #  - mid-pass, the operator publishes an e-stop on RT2 only (/rt2/estop): both tractors' ground-truth
 #    speeds reach 0 within the braking time v / max_decel plus the relay latency (RT1 hears of it over
 #    the authenticated link), both report "emergency stop", /diagnostics says so (ERROR);
-#  - they stay still for 20 s of sim time (no resume by silence);
+#  - they stay still for 20 s of sim time (no resume by silence), and through a link outage (RT1's
+#    link client frozen with SIGSTOP until both watchdogs declare the link lost, then SIGCONT);
 #  - the explicit resume is published on RT1 only (/rt1/estop_resume): both move again, the job
 #    completes, no collision, every swath covered once (metrics.json).
 # Usage: estop_test.sh <junit.xml>
@@ -24,6 +25,7 @@ fi
 
 exec /usr/bin/python3 - "$OUT" "$REPO" <<'PY'
 import os
+import signal
 import sys
 import time
 
@@ -62,12 +64,14 @@ def find(levels, *words):
 
 def body(run):
     from diagnostic_msgs.msg import DiagnosticArray
+    from std_msgs.msg import String
     from tractor_coop_msgs.msg import EmergencyStop, EmergencyStopResume, EmergencyStopState
     rep = run.report
     run.start()
     run.subscribe("/diagnostics", DiagnosticArray)
     for rt in run.TRACTORS:
         run.subscribe("/%s/estop_state" % rt, EmergencyStopState)
+    run.subscribe("/rt2/link_state", String)
     # Connected before they are needed: the first message must not wait for the connection.
     pub = run.publisher("/rt2/estop", EmergencyStop)
     resume = run.publisher("/rt1/estop_resume", EmergencyStopResume)
@@ -151,6 +155,30 @@ def body(run):
     rep.check("diag_cooperation_reports_estop", f is not None and f[1] == 2 and "emergency" in f[2],
               "cooperation status %r" % (f,))
     rep.measure("rt1_estop_source", estop_states["rt1"].source if estop_states["rt1"] else "-", "")
+
+    # ---- link loss while e-stopped keeps both stopped -----------------------------------------
+    # RT1's link client frozen (SIGSTOP): both link watchdogs declare the link lost; on SIGCONT the
+    # link recovers and RT1, still e-stopped, engages RT2's relay again: nothing moves.
+    pid = run.node_pid("/rt1/link_client")
+    if not rep.check("link_client_pid", pid is not None, "no pid for /rt1/link_client"):
+        raise Abort()
+    last_link = lambda: run.extra["/rt2/link_state"][-1][1].data if run.extra["/rt2/link_state"] else ""  # noqa: E731
+    t_cut = run.sim_now()
+    os.kill(pid, signal.SIGSTOP)
+    lost = run.wait_for(lambda: last_link() == "lost", 20.0)
+    rep.check("link_lost_while_estopped", lost, "server link state %r, not lost, with RT1's client frozen" % last_link())
+    run.wait_for(lambda: run.clock and run.clock[-1][1] >= t_cut + 5.0, 60.0)  # 5 s of sim time without the link
+    os.kill(pid, signal.SIGCONT)
+    healthy = run.wait_for(lambda: last_link() == "healthy", 30.0)
+    rep.check("link_recovers", healthy, "server link state %r 30 s after SIGCONT" % last_link())
+    t_back = run.sim_now()
+    rep.measure("link_outage", t_back - t_cut, "s sim")
+    for rt in run.TRACTORS:
+        again = run.moving_again_after(rt, stops[rt] + 0.5, eps=0.02)
+        st = run.last_state(rt)
+        rep.check("%s_stopped_through_link_loss" % rt, again is None and st is not None and
+                  st.status.startswith("emergency stop"),
+                  "moved at %s s / status %r after the link outage" % (again, st and st.status))
 
     # ---- explicit resume on RT1 only: both move again, the job completes ----------------------
     r = EmergencyStopResume()

@@ -4,8 +4,9 @@
 #  - before: /diagnostics carries CAN (both navigators), ECU (both stubs), link (client and the
 #    server's side) and cooperation, all OK;
 #  - mid-pass, the operator publishes an e-stop on RT2 only (/rt2/estop): both tractors' ground-truth
-#    speeds reach 0 within the braking time v / max_decel plus the relay latency (RT1 hears of it over
-#    the authenticated link), both report "emergency stop", /diagnostics says so (ERROR);
+#    speeds reach 0 within the braking time v / max_decel (+ one navigator and ECU cycle) from each
+#    tractor's own latch, RT1 latching within 1 s of sim time after RT2 (over the authenticated
+#    link), both report "emergency stop", /diagnostics says so (ERROR);
 #  - they stay still for 20 s of sim time (no resume by silence), and through a link outage (RT1's
 #    link client frozen with SIGSTOP until both watchdogs declare the link lost, then SIGCONT);
 #  - the explicit resume is published on RT1 only (/rt1/estop_resume): both move again, the job
@@ -35,7 +36,12 @@ import yaml  # noqa: E402
 from fault_harness import Abort, PairRun, Report, run_test  # noqa: E402
 
 HOLD_S = 20.0         # sim seconds both must stay still while e-stopped
-RELAY_LATENCY = 0.5   # s sim: RT2 navigator tick + server cycle + link + RT1 navigator tick + ECU cycle
+LOCAL_LATENCY = 0.2   # s sim: navigator tick (0.1 s) + ECU cycle (0.05 s) + ground-truth sampling
+# RT2's latch -> RT1's latch: RT2 navigator tick + server cycle + LCM + link client + RT1 navigator
+# tick. The LCM hop takes wall time while the lock-step clock runs as fast as the participants keep
+# up (the link client is no participant), so in sim seconds it grows with the real-time factor:
+# 0.3 s of cycles plus 0.7 s allowance (50 ms of wall time at 14x).
+RELAY_LATENCY = 1.0
 
 
 def max_decel(rt):
@@ -118,12 +124,27 @@ def body(run):
             if t_stop is None:
                 run.wait_for(lambda: False, 0.2)  # polling the recorded ground truth
         stops[rt] = t_stop
-        bound = v0[rt] / max_decel(rt) + (0.2 if rt == "rt2" else RELAY_LATENCY)
+        # This tractor's own latch (its navigator's estop_state stamp): braking is asserted from it,
+        # the relay (RT1) separately.
+        with run.lock:
+            own = [e for _, e in run.extra["/%s/estop_state" % rt] if e.engaged]
+        latch = own[0].engaged_at.to_sec() if own else None
+        if rt == "rt1":
+            ok = latch is not None and latch - t0 <= RELAY_LATENCY
+            if latch is not None:
+                rep.measure("rt1_relay_latency", latch - t0, "s sim (RT2's latch -> RT1's, over the link)")
+            rep.check("rt1_latched_through_the_link", ok, "RT1 latched %s s after RT2 (bound %.1f s)" % (
+                None if latch is None else "%.2f" % (latch - t0), RELAY_LATENCY))
+        bound = v0[rt] / max_decel(rt) + LOCAL_LATENCY
         if t_stop is not None:
-            rep.measure("%s_time_to_standstill" % rt, t_stop - t0, "s sim (from %.2f m/s; bound %.2f s)" % (v0[rt], bound))
-        rep.check("%s_stops_within_braking_time" % rt, t_stop is not None and t_stop - t0 <= bound,
-                  "standstill %s s after the e-stop (bound %.2f s = %.2f m/s / %.2f m/s^2 + latency)" % (
-                      None if t_stop is None else "%.2f" % (t_stop - t0), bound, v0[rt], max_decel(rt)))
+            rep.measure("%s_time_to_standstill" % rt, t_stop - t0, "s sim after RT2's latch")
+        if t_stop is not None and latch is not None:
+            rep.measure("%s_braking_time" % rt, t_stop - latch, "s sim from its own latch at %.2f m/s (bound %.2f s)" % (
+                v0[rt], bound))
+        rep.check("%s_stops_within_braking_time" % rt, t_stop is not None and latch is not None and t_stop - latch <= bound,
+                  "standstill %s s after its latch (bound %.2f s = %.2f m/s / %.2f m/s^2 + %.1f s)" % (
+                      None if t_stop is None or latch is None else "%.2f" % (t_stop - latch), bound, v0[rt],
+                      max_decel(rt), LOCAL_LATENCY))
         st = run.last_state(rt)
         rep.check("%s_reports_emergency_stop" % rt, st is not None and st.stopped and st.status.startswith("emergency stop"),
                   "state stopped=%r status=%r" % (st and st.stopped, st and st.status))

@@ -20,6 +20,9 @@
       <remap from="rt1/state" to="peer/state"/>
       <remap from="rt1/coop/command" to="rt1_command"/>
       <remap from="diagnostics" to="/diagnostics"/>  <!-- the link's status beside the others -->
+      <remap from="rt2/estop_state" to="estop_state"/>  <!-- e-stop relay with RT2's navigator -->
+      <remap from="rt2/estop" to="estop"/>
+      <remap from="rt2/estop_resume" to="estop_resume"/>
     </node>
   </group>
 </launch>

@@ -2,7 +2,7 @@
 // and RT2's locally, runs the core's turning cooperation at a fixed rate (CooperationServer), sends
 // RT1's command over the link and RT2's on the local topic, and publishes the safety status. Works
 // on wall time and on the lock-step sim clock (SimAcknowledger after each cycle). Relays the
-// emergency stop between RT2's navigator (estop_state in, estop / estop_resume out) and RT1
+// emergency stop between RT2's navigator (rt2/estop_state in, rt2/estop / rt2/estop_resume out) and RT1
 // (EstopRelay: the command's estop bits out, RT1's state flags in); docs/faults.md.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/ros.h>
@@ -67,8 +67,8 @@ int main(int argc, char** argv) {
     std::mutex estop_mutex;
     tractor_coop::EstopRelay estop_relay;
     tractor_coop_msgs::EmergencyStopState rt2_estop;  // last reported by RT2's navigator
-    ros::Publisher estop_pub = nh.advertise<tractor_coop_msgs::EmergencyStop>("estop", 10);
-    ros::Publisher resume_pub = nh.advertise<tractor_coop_msgs::EmergencyStopResume>("estop_resume", 10);
+    ros::Publisher estop_pub = nh.advertise<tractor_coop_msgs::EmergencyStop>("rt2/estop", 10);
+    ros::Publisher resume_pub = nh.advertise<tractor_coop_msgs::EmergencyStopResume>("rt2/estop_resume", 10);
     const auto actOnPeerEstop = [&](tractor_coop::EstopAction a) {
       if (a == tractor_coop::EstopAction::Engage) {
         tractor_coop_msgs::EmergencyStop e;
@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
       }
     };
     ros::Subscriber estop_state_sub = nh.subscribe<tractor_coop_msgs::EmergencyStopState>(
-        "estop_state", 10, [&](const tractor_coop_msgs::EmergencyStopState::ConstPtr& m) {
+        "rt2/estop_state", 10, [&](const tractor_coop_msgs::EmergencyStopState::ConstPtr& m) {
           std::lock_guard<std::mutex> lock(estop_mutex);
           rt2_estop = *m;
           estop_relay.local(m->engaged, m->resumes, ros::WallTime::now().toSec());

@@ -416,7 +416,10 @@ class Snapshotter : public QObject {
     panel_->getRenderWindow()->update();
     panel_->getRenderWindow()->writeContentsToFile(png);
     lock.lock();
-    std::ofstream js(o_.out_dir + "/" + s.name + ".json");
+    // Written beside and renamed into place: a reader that sees the JSON sees it whole, and the PNG
+    // (written before it) complete.
+    const std::string json = o_.out_dir + "/" + s.name + ".json";
+    std::ofstream js(json + ".tmp");
     js << std::fixed;
     js << "{\n  \"file\": " << quoted(s.name + ".png") << ",\n  \"event\": " << quoted(s.event)
        << ",\n  \"stamp\": " << s.stamp.toSec() << ",\n  \"ros_time_rendered\": " << ros::Time::now().toSec();
@@ -444,6 +447,9 @@ class Snapshotter : public QObject {
       first = false;
     }
     js << "\n  },\n  \"render_wall_s\": " << (ros::WallTime::now() - staging_wall_).toSec() << "\n}\n";
+    js.close();
+    if (!js || std::rename((json + ".tmp").c_str(), json.c_str()) != 0)
+      ROS_ERROR("coop_snapshot: could not write %s", json.c_str());
     ++shots_;
     ROS_INFO("coop_snapshot: wrote %s (scene at %.2f s, %.1f s of sim time after it)", png.c_str(), s.stamp.toSec(),
              (ros::Time::now() - s.stamp).toSec());

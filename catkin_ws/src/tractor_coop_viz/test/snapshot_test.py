@@ -62,12 +62,18 @@ class SnapshotTest(unittest.TestCase):
         cls.log = StateLog(["rt1", "rt2"])
         deadline = time.monotonic() + rospy.get_param("~wait_timeout", 150.0)
         paths = [os.path.join(cls.dir, n + ".json") for n in NAMES]
-        while time.monotonic() < deadline and not all(os.path.exists(p) for p in paths):
+        # Pictures of this run only: files left in the folder by an earlier run are older than this
+        # test (the tool renames each JSON into place after its PNG, so a fresh JSON means both are whole).
+        started = time.time() - 1.0
+
+        def fresh(p):
+            return os.path.exists(p) and os.stat(p).st_mtime >= started
+
+        while time.monotonic() < deadline and not all(fresh(p) for p in paths):
             time.sleep(0.2)  # polling for the files, with a deadline
-        time.sleep(0.5)  # the JSON is written right after its PNG; let the writer close it
         cls.meta = {}
         for n, p in zip(NAMES, paths):
-            if os.path.exists(p):
+            if fresh(p):
                 with open(p) as f:
                     cls.meta[n] = json.load(f)
         keep = os.environ.get("ROS_TEST_RESULTS_DIR")

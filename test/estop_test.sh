@@ -9,8 +9,10 @@
 #    link), both report "emergency stop", /diagnostics says so (ERROR);
 #  - they stay still for 20 s of sim time (no resume by silence), and through a link outage (RT1's
 #    link client frozen with SIGSTOP until both watchdogs declare the link lost, then SIGCONT);
-#  - the explicit resume is published on RT1 only (/rt1/estop_resume): both move again, the job
-#    completes, no collision, every swath covered once (metrics.json).
+#  - the explicit resume is published on RT1 only (/rt1/estop_resume): both move again;
+#  - the other direction on RT1's second pass: an e-stop on RT1 only (/rt1/estop) latches RT2 over
+#    the link and stops both, they stay still, a resume on RT2 only (/rt2/estop_resume) releases both;
+#  - the job completes, no collision, every swath covered once (metrics.json).
 # Usage: estop_test.sh <junit.xml>
 set -u
 OUT=$(realpath -m "${1:-/tmp/estop_test.xml}")
@@ -81,6 +83,8 @@ def body(run):
     # Connected before they are needed: the first message must not wait for the connection.
     pub = run.publisher("/rt2/estop", EmergencyStop)
     resume = run.publisher("/rt1/estop_resume", EmergencyStopResume)
+    pub_rt1 = run.publisher("/rt1/estop", EmergencyStop)
+    resume_rt2 = run.publisher("/rt2/estop_resume", EmergencyStopResume)
 
     # ---- diagnostics while working -----------------------------------------------------------
     run.wait_mid_pass("rt2", fraction=0.3)
@@ -223,8 +227,75 @@ def body(run):
         if rt in moving:
             rep.measure("%s_moving_after_resume" % rt, moving[rt] - t_resume, "s sim")
         rep.check("%s_moves_after_resume" % rt, rt in moving, "%s did not move within 60 s of the resume" % rt)
+    reverse_direction(run, pub_rt1, resume_rt2, EmergencyStop, EmergencyStopResume)
     metrics = run.wait_done(240.0)
     run.check_safe_and_covered(metrics)
+
+
+def reverse_direction(run, pub, resume, EmergencyStop, EmergencyStopResume):
+    """The other wire direction: on RT1's second pass an e-stop on RT1 only (/rt1/estop) reaches RT2
+    through RT1's state flags over the link, and a resume on RT2 only (/rt2/estop_resume) reaches RT1
+    through the server's commands. RT2 may already stand (held by the cooperation): then it must
+    simply not move until the resume."""
+    rep = run.report
+    run.wait_mid_pass("rt1", fraction=0.5, pass_ordinal=1, timeout=120.0)
+    with run.lock:
+        v0 = {rt: run.speed_at(rt, len(run.truth[rt]) - 1) for rt in run.TRACTORS}
+    t_pub = run.sim_now()
+    m = EmergencyStop()
+    m.source = "estop_test operator"
+    m.reason = "second e-stop, on RT1"
+    pub.publish(m)
+
+    def latched(rt):
+        with run.lock:
+            return [e for _, e in run.extra["/%s/estop_state" % rt] if e.engaged and e.engaged_at.to_sec() >= t_pub - 0.5]
+    for rt in ("rt1", "rt2"):
+        rep.check("second_%s_latches" % rt, run.wait_for(lambda rt=rt: latched(rt), 30.0),
+                  "no engaged estop_state from %s after the e-stop on RT1" % rt)
+    if not (latched("rt1") and latched("rt2")):
+        raise Abort()
+    t1, t2 = latched("rt1")[0].engaged_at.to_sec(), latched("rt2")[0].engaged_at.to_sec()
+    rep.measure("second_rt2_relay_latency", t2 - t1, "s sim (RT1's latch -> RT2's, over the link)")
+    rep.check("second_rt2_latched_through_the_link", t2 - t1 <= RELAY_LATENCY,
+              "RT2 latched %.2f s after RT1 (bound %.1f s)" % (t2 - t1, RELAY_LATENCY))
+    stops = {}
+    for rt, latch in (("rt1", t1), ("rt2", t2)):
+        bound = v0[rt] / max_decel(rt) + LOCAL_LATENCY
+        end = time.monotonic() + 30.0
+        t_stop = None
+        while t_stop is None and time.monotonic() < end:
+            t_stop = run.stop_after(rt, latch - 0.5, eps=0.02, hold=1.0)
+            if t_stop is None:
+                run.wait_for(lambda: False, 0.2)  # polling the recorded ground truth
+        stops[rt] = t_stop
+        braking = None if t_stop is None else max(0.0, t_stop - latch)
+        if braking is not None:
+            rep.measure("second_%s_braking_time" % rt, braking, "s sim from its latch at %.2f m/s (bound %.2f s)" % (
+                v0[rt], bound))
+        rep.check("second_%s_stops_within_braking_time" % rt, braking is not None and braking <= bound,
+                  "standstill %s s after its latch (bound %.2f s)" % (braking, bound))
+    if None in stops.values():
+        raise Abort()
+    t_held = max(stops.values())
+    ok = run.wait_for(lambda: run.clock and run.clock[-1][1] >= t_held + 5.0, 60.0)
+    rep.check("second_clock_runs_while_stopped", ok, "sim clock did not advance 5 s while e-stopped")
+    for rt in run.TRACTORS:
+        again = run.moving_again_after(rt, stops[rt] + 0.5, eps=0.02)
+        rep.check("second_%s_stays_stopped" % rt, again is None, "moved again at %s s without a resume" % again)
+    r = EmergencyStopResume()
+    r.source = "estop_test operator"
+    resume.publish(r)
+    t_resume = run.sim_now()
+    for rt in run.TRACTORS:
+        ok = run.wait_for(lambda rt=rt: run.states[rt] and not run.states[rt][-1][1].status.startswith("emergency stop"),
+                          30.0)
+        rep.check("second_%s_released" % rt, ok, "%s still reports the e-stop 30 s after the resume on RT2" % rt)
+    # RT1 has pass left to drive: it must move again (RT2 may be held by the cooperation behind it).
+    ok = run.wait_for(lambda: run.moving_again_after("rt1", t_resume, eps=0.1) is not None, 60.0)
+    if ok:
+        rep.measure("second_rt1_moving_after_resume", run.moving_again_after("rt1", t_resume, eps=0.1) - t_resume, "s sim")
+    rep.check("second_rt1_moves_after_resume_on_rt2", ok, "RT1 did not move within 60 s of the resume on RT2")
 
 
 report = Report("estop_test", out_file)

@@ -108,6 +108,16 @@ def body(run):
                  "first state after the respawn: segment %s pass %s (killed on segment %d pass %d)" %
                  (first.segment_index if first else None, first.pass_index if first else None, kill_segment,
                   kill_pass))
+    # The respawned navigator stamps its states with the clock's time, not the time its timer was
+    # created at (before its first /clock message: roscpp's first callback then expects ~0 s).
+    with run.lock:
+        before = [m.header.stamp.to_sec() for w, m in run.states[KILLED] if w <= wall_kill]
+    last_before = before[-1] if before else None
+    stale = [round(m.header.stamp.to_sec(), 2) for m in after
+             if last_before is not None and m.header.stamp.to_sec() <= last_before]
+    report.check("respawned_states_not_stamped_in_the_past", last_before is not None and after and not stale,
+                 "%d state(s) of the respawned navigator stamped at or before its last state before the kill "
+                 "(%s s): %s" % (len(stale), last_before, stale[:5]))
     # Commands again: the ECU's first status after the hold with valid commands.
     ok = run.wait_for(lambda: any(w > wall_kill and m.header.stamp.to_sec() > hold.hold_started.to_sec() and
                                   not m.commands_lost for w, m in run.ecu[KILLED]), 30.0)

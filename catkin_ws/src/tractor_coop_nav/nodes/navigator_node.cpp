@@ -219,7 +219,7 @@ int main(int argc, char** argv) {
     bool journaled_done = false;
 
     ros::Timer timer = nh.createTimer(ros::Duration(o.control_period), [&](const ros::TimerEvent& ev) {
-      const ros::Time now = ev.current_expected;
+      const ros::Time now = tractor_coop_ros::cycleTime(ev, o.control_period);
       navigator.tick(now.toSec());
       const tractor_coop_nav::NavigatorState& s = navigator.state();
       tractor_coop_msgs::TractorState msg;

@@ -28,4 +28,8 @@ void SimAcknowledger::publish() {
   pub_.publish(ack);
 }
 
+ros::Time cycleTime(const ros::TimerEvent& event, double period) {
+  return (event.current_real - event.current_expected).toSec() > period ? event.current_real : event.current_expected;
+}
+
 }  // namespace tractor_coop_ros

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "tractor_coop_ros/Conversions.hpp"
+#include "tractor_coop_ros/SimAcknowledger.hpp"
 
 using namespace tractor_coop;
 using namespace tractor_coop_ros;
@@ -34,4 +35,16 @@ TEST(Conversions, PathHasEveryPointInOrder) {
   EXPECT_DOUBLE_EQ(path.poses[2].pose.position.x, 2.0);
   EXPECT_DOUBLE_EQ(path.poses[4].pose.position.y, 2.0);
   EXPECT_NEAR(yawOf(path.poses[4].pose.orientation), M_PI / 2, 1e-12);
+}
+
+TEST(CycleTime, NominalWhileOnTimeActualWhenTheTimerFellBehind) {
+  ros::TimerEvent ev;
+  ev.current_expected = ros::Time(100.0);
+  ev.current_real = ros::Time(100.03);  // within a period: the cycle is the nominal one
+  EXPECT_EQ(cycleTime(ev, 0.1), ros::Time(100.0));
+  // A respawned node whose timer began before its first /clock: roscpp's first callback still
+  // expects 0.1 s while the clock says 141.6 s; that cycle is now, not long before the kill.
+  ev.current_expected = ros::Time(0.1);
+  ev.current_real = ros::Time(141.6);
+  EXPECT_EQ(cycleTime(ev, 0.1), ros::Time(141.6));
 }

@@ -22,4 +22,10 @@ class SimAcknowledger {
   ros::WallTimer resend_;  // re-sends the last ack: a lost or early ack must not stall the clock
 };
 
+/// The time a periodic timer callback stands for: the nominal `current_expected`, unless the timer fell
+/// more than a period behind the clock (a node started before the first /clock message, so the timer
+/// began at time 0, or a process that was frozen): roscpp then fires once with the stale expected time
+/// before it resets, and that cycle is stamped `current_real` instead of a time long past.
+ros::Time cycleTime(const ros::TimerEvent& event, double period);
+
 }  // namespace tractor_coop_ros

@@ -9,16 +9,7 @@
 #     control run with good parameters must put frames on the same bus (the listener works).
 # Usage: config_validation_test.sh <junit.xml>
 set -u
-OUT=$(realpath -m "${1:-/tmp/config_validation_test.xml}")
-HERE=$(cd "$(dirname "$0")" && pwd)
-REPO=$(cd "$HERE/.." && pwd)
-export PATH=/usr/sbin:/usr/bin:/sbin:/bin:$PATH
-
-if ! rospack find tractor_coop_gnss > /dev/null 2>&1; then
-  for ws in "${TCOOP_WS:-}" "$REPO/catkin_ws"; do
-    [ -n "$ws" ] && [ -f "$ws/devel/setup.bash" ] && { set +u; source "$ws/devel/setup.bash"; set -u; break; }
-  done
-fi
+source "$(dirname "$0")/../scripts/lib/systest_env.sh" "${1:-}" config_validation_test
 
 exec /usr/bin/python3 - "$OUT" "$REPO" <<'PY'
 import os

@@ -15,16 +15,7 @@
 #  - the job completes, no collision, every swath covered once (metrics.json).
 # Usage: estop_test.sh <junit.xml>
 set -u
-OUT=$(realpath -m "${1:-/tmp/estop_test.xml}")
-HERE=$(cd "$(dirname "$0")" && pwd)
-REPO=$(cd "$HERE/.." && pwd)
-export PATH=/usr/sbin:/usr/bin:/sbin:/bin:$PATH
-
-if ! rospack find tractor_coop_nav > /dev/null 2>&1; then
-  for ws in "${TCOOP_WS:-}" "$REPO/catkin_ws"; do
-    [ -n "$ws" ] && [ -f "$ws/devel/setup.bash" ] && { set +u; source "$ws/devel/setup.bash"; set -u; break; }
-  done
-fi
+source "$(dirname "$0")/../scripts/lib/systest_env.sh" "${1:-}" estop_test
 
 exec /usr/bin/python3 - "$OUT" "$REPO" <<'PY'
 import os

@@ -12,16 +12,7 @@
 # away: RT2 recovers. The job completes with no collision and every swath covered once.
 # Prints the measured stop times. Usage: gnss_fault_test.sh <junit.xml>
 set -u
-OUT=$(realpath -m "${1:-/tmp/gnss_fault_test.xml}")
-HERE=$(cd "$(dirname "$0")" && pwd)
-REPO=$(cd "$HERE/.." && pwd)
-export PATH=/usr/sbin:/usr/bin:/sbin:/bin:$PATH
-if ! rospack find tractor_coop_gnss > /dev/null 2>&1; then
-  for ws in "${TCOOP_WS:-}" "$REPO/catkin_ws"; do
-    [ -n "$ws" ] && [ -f "$ws/devel/setup.bash" ] && { set +u; source "$ws/devel/setup.bash"; set -u; break; }
-  done
-fi
-export PYTHONPATH="$REPO/scripts/lib${PYTHONPATH:+:$PYTHONPATH}"
+source "$(dirname "$0")/../scripts/lib/systest_env.sh" "${1:-}" gnss_fault_test
 
 exec /usr/bin/python3 - "$OUT" "$REPO" <<'PY'
 import os

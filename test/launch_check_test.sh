@@ -7,17 +7,7 @@
 # its scenario names. A deliberately broken launch file must be rejected (the checker can fail).
 # Usage: launch_check_test.sh <junit.xml>
 set -u
-OUT=$(realpath -m "${1:-/tmp/launch_check_test.xml}")
-HERE=$(cd "$(dirname "$0")" && pwd)
-REPO=$(cd "$HERE/.." && pwd)
-export PATH=/usr/sbin:/usr/bin:/sbin:/bin:$PATH
-
-# ROS environment: inherited from scripts/test, else $TCOOP_WS's or the repo's devel space.
-if ! rospack find tractor_coop_gnss > /dev/null 2>&1; then
-  for ws in "${TCOOP_WS:-}" "$REPO/catkin_ws"; do
-    [ -n "$ws" ] && [ -f "$ws/devel/setup.bash" ] && { set +u; source "$ws/devel/setup.bash"; set -u; break; }
-  done
-fi
+source "$(dirname "$0")/../scripts/lib/systest_env.sh" "${1:-}" launch_check_test
 
 exec /usr/bin/python3 - "$OUT" "$REPO" <<'PY'
 import glob

@@ -10,16 +10,7 @@
 # pass by more than 0.3 m (no swath worked twice beyond the overlap). Two tractors, collisions and
 # the lock-step sim clock are not part of it. Usage: navigator_resume_test.sh <junit.xml>
 set -u
-OUT=$(realpath -m "${1:-/tmp/navigator_resume_test.xml}")
-HERE=$(cd "$(dirname "$0")" && pwd)
-REPO=$(cd "$HERE/.." && pwd)
-export PATH=/usr/sbin:/usr/bin:/sbin:/bin:$PATH
-
-if ! rospack find tractor_coop_nav > /dev/null 2>&1; then
-  for ws in "${TCOOP_WS:-}" "$REPO/catkin_ws"; do
-    [ -n "$ws" ] && [ -f "$ws/devel/setup.bash" ] && { set +u; source "$ws/devel/setup.bash"; set -u; break; }
-  done
-fi
+source "$(dirname "$0")/../scripts/lib/systest_env.sh" "${1:-}" navigator_resume_test
 
 exec /usr/bin/python3 - "$OUT" "$REPO" <<'PY'
 import math

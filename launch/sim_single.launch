@@ -48,6 +48,6 @@
   </node>
 
   <node if="$(arg record_bag)" name="rosbag_record" pkg="rosbag" type="record"
-        args="-O $(arg out)/run.bag /clock /tf /tf_static /rt1/state /rt1/gnss/pose /rt1/ground_truth/pose /rt1/plan"/>
+        args="--lz4 -O $(arg out)/run.bag /clock /tf /tf_static /rt1/state /rt1/gnss/pose /rt1/ground_truth/pose /rt1/plan"/>
   <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz" args="-d $(dirname)/../config/rviz/coop.rviz"/>
 </launch>

@@ -11,15 +11,15 @@ in every network namespace.
 veth down and up, replays an LCM log, and writes JUnit XML.
 """
 import argparse
-import json
 import os
 import signal
 import struct
 import subprocess
 import sys
-import threading
 import time
-import xml.sax.saxutils as sax
+
+from check_util import EventLog, Events, run_case, wait_for
+from fault_harness import Report
 
 
 # ---------------------------------------------------------------- agent (inside a namespace)
@@ -30,14 +30,7 @@ def agent(side, path):
     from tractor_coop_msgs.msg import CoopCommand, TractorState
 
     rospy.init_node("two_host_agent_" + side, disable_signals=False)
-    lock = threading.Lock()
-    out = open(path, "a", buffering=1)
-
-    def log(kind, **kw):
-        kw.update(t=time.monotonic(), kind=kind)
-        with lock:
-            out.write(json.dumps(kw) + "\n")
-
+    log = EventLog(path)
     ns = "/" + side
     own_cmd = ns + "/coop/command"                     # this tractor's navigator command
     peer_state = ns + ("/peer/state" if side == "rt1" else "/rt1/state")
@@ -79,50 +72,6 @@ def agent(side, path):
 
 
 # ---------------------------------------------------------------- checker (outside)
-class Events:
-    """Incrementally reads one agent's JSON lines file."""
-
-    def __init__(self, path):
-        self.path, self.pos, self.items = path, 0, []
-
-    def refresh(self):
-        if not os.path.exists(self.path):
-            return self.items
-        with open(self.path) as f:
-            f.seek(self.pos)
-            data = f.read()
-        end = data.rfind("\n") + 1
-        for line in data[:end].splitlines():
-            if line.strip():
-                self.items.append(json.loads(line))
-        self.pos += len(data[:end].encode())
-        return self.items
-
-    def first(self, pred, after=0.0):
-        for e in self.refresh():
-            if e["t"] >= after and pred(e):
-                return e
-        return None
-
-    def last(self, pred):
-        found = None
-        for e in self.refresh():
-            if pred(e):
-                found = e
-        return found
-
-
-def wait_for(fn, timeout, what):
-    """Polls fn() every 20 ms until it returns something truthy; returns it."""
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < timeout:
-        r = fn()
-        if r:
-            return r
-        time.sleep(0.02)
-    raise AssertionError("timed out after %.1f s: %s" % (timeout, what))
-
-
 def read_lcm_log(path):
     """Counts events per channel of an LCM log file (format: sync 0xEDA1DA01, u64 event number,
     i64 timestamp, u32 channel length, u32 data length, channel, data)."""
@@ -143,27 +92,18 @@ def read_lcm_log(path):
 def check(a):
     ev1 = Events(os.path.join(a.dir, "events_rt1.jsonl"))
     ev2 = Events(os.path.join(a.dir, "events_rt2.jsonl"))
-    cases = []   # (name, seconds, failure message or None)
+    report = Report("two_host_test", a.out)
     figures = {}
 
     def case(name, fn):
-        t0 = time.monotonic()
-        try:
-            fn()
-            cases.append((name, time.monotonic() - t0, None))
-            print("PASS", name)
-            return True
-        except Exception as e:  # noqa: BLE001 - every failure becomes a JUnit failure
-            cases.append((name, time.monotonic() - t0, "%s: %s" % (type(e).__name__, e)))
-            print("FAIL", name, e)
-            return False
+        return run_case(report, name, fn)
 
     def state_of(ev):
-        e = ev.last(lambda e: e["kind"] == "link_state")
+        e = ev.last("link_state")
         return e["state"] if e else None
 
     def diag_of(ev):
-        e = ev.last(lambda e: e["kind"] == "diag")
+        e = ev.last("diag")
         return e["values"] if e else {}
 
     def pairing():
@@ -176,7 +116,7 @@ def check(a):
         e = wait_for(lambda: ev1.first(lambda e: e["kind"] == "peer_state" and e["id"] == "rt2"), 5.0, "RT2 state at RT1")
         assert float(e["x"]).is_integer() and e["x"] > 1000, e
         # RT2's command for RT1 reaches RT1's navigator topic once the link is healthy.
-        e = wait_for(lambda: ev1.last(lambda e: e["kind"] == "cmd" and not e["stop"]), 5.0, "RT1 released by RT2's command")
+        e = wait_for(lambda: ev1.last("cmd", lambda e: not e["stop"]), 5.0, "RT1 released by RT2's command")
         assert abs(e["speed_setpoint"] - 0.75) < 1e-12, e
         wait_for(lambda: len([e for e in ev2.refresh() if e["kind"] == "peer_state"]) > 10, 5.0, "10 RT1 states at RT2")
         d = wait_for(lambda: diag_of(ev1).get("rtt_samples", "0") != "0" and diag_of(ev1), 5.0, "RTT samples")
@@ -286,27 +226,16 @@ def check(a):
         assert ev1.first(lambda e: e["kind"] == "cmd" and e["stop"], t0) is None, "RT1 was stopped"
         assert ev2.first(lambda e: e["kind"] == "cmd" and e["stop"], t0) is None, "RT2 was stopped"
 
-    t_start = time.monotonic()
     ok = case("pairing", pairing)
     ok = ok and case("state_and_commands_flow_both_ways", flow)
     ok = ok and case("veth_down_both_stop_within_watchdog", outage)
     ok = ok and case("veth_up_both_resume_after_resume_time", recovery)
     ok = ok and case("lcm_logger_recording_replayed_is_rejected", replay)
     ok and case("rogue_sender_with_wrong_key_is_rejected", rogue)
-    print("figures:", json.dumps(figures, sort_keys=True))
-    failures = sum(1 for c in cases if c[2])
-    with open(a.out, "w") as f:
-        f.write('<?xml version="1.0" encoding="utf-8"?>\n')
-        f.write('<testsuite name="two_host_test" tests="%d" failures="%d" errors="0" time="%.3f">\n'
-                % (len(cases), failures, time.monotonic() - t_start))
-        for name, secs, fail in cases:
-            f.write('  <testcase classname="two_host_test" name="%s" time="%.3f">' % (name, secs))
-            if fail:
-                f.write('<failure message=%s>%s</failure>' % (sax.quoteattr(fail), sax.escape(fail)))
-            f.write("</testcase>\n")
-        f.write("  <system-out>%s</system-out>\n" % sax.escape(json.dumps(figures, sort_keys=True)))
-        f.write("</testsuite>\n")
-    return 0 if failures == 0 and len(cases) == 6 else 1
+    for name, value in sorted(figures.items()):
+        report.measure(name, value, "")
+    report.write()
+    return 0 if report.failures() == 0 and len(report.cases) == 6 else 1
 
 
 def main():

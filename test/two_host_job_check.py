@@ -17,9 +17,10 @@ import math
 import os
 import subprocess
 import sys
-import threading
 import time
-import xml.sax.saxutils as sax
+
+from check_util import EventLog, Events, run_case, wait_for
+from fault_harness import Report
 
 
 # ---------------------------------------------------------------- agent (inside a namespace)
@@ -30,14 +31,8 @@ def agent(side, path):
     from tractor_coop_msgs.msg import CoopCommand, EcuStatus, SafetyStatus, TractorState
 
     rospy.init_node("two_host_job_agent_" + side, disable_signals=False)
-    lock = threading.Lock()
-    out = open(path, "a", buffering=1)
+    log = EventLog(path)
     latest = {"v": 0.0, "state": None, "skips": 0, "last_skip": False, "step": 0}
-
-    def log(kind, **kw):
-        kw.update(t=time.monotonic(), kind=kind)
-        with lock:
-            out.write(json.dumps(kw) + "\n")
 
     def on_truth(m):
         q = m.pose.orientation
@@ -81,45 +76,6 @@ def agent(side, path):
 
 
 # ---------------------------------------------------------------- checker (outside)
-class Events:
-    """Incrementally reads one agent's JSON lines file."""
-
-    def __init__(self, path):
-        self.path, self.pos, self.items = path, 0, []
-
-    def refresh(self):
-        if os.path.exists(self.path):
-            with open(self.path, "rb") as f:
-                f.seek(self.pos)
-                data = f.read()
-            end = data.rfind(b"\n") + 1
-            for line in data[:end].splitlines():
-                if line.strip():
-                    self.items.append(json.loads(line))
-            self.pos += end
-        return self.items
-
-    def of(self, kind, after=-1e18, before=1e18):
-        return [e for e in self.refresh() if e["kind"] == kind and after <= e["t"] <= before]
-
-    def last(self, kind):
-        for e in reversed(self.refresh()):
-            if e["kind"] == kind:
-                return e
-        return None
-
-
-def wait_for(fn, timeout, what, period=0.05):
-    """Polls fn() every `period` s until it returns something truthy; returns it."""
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < timeout:
-        r = fn()
-        if r:
-            return r
-        time.sleep(period)
-    raise AssertionError("timed out after %.1f s: %s" % (timeout, what))
-
-
 def braking_time(v, p):
     """s of plant time from a zero speed command taking effect at |v| to standstill
     (core VehiclePlant: first-order lag `speed_time_constant` bounded by `max_decel`, held at 0
@@ -135,21 +91,13 @@ def check(a):
     import yaml
     ev = {"rt1": Events(os.path.join(a.dir, "events_rt1.jsonl")),
           "rt2": Events(os.path.join(a.dir, "events_rt2.jsonl"))}
-    cases, figures = [], {"rate": a.rate}
+    report = Report("two_host_job_test", a.out)
+    figures = {"rate": a.rate}
     t_start = time.monotonic()
     ctx = {}
 
     def case(name, fn):
-        t0 = time.monotonic()
-        try:
-            fn()
-            cases.append((name, time.monotonic() - t0, None))
-            print("PASS", name, flush=True)
-            return True
-        except Exception as e:  # noqa: BLE001 - every failure becomes a JUnit failure
-            cases.append((name, time.monotonic() - t0, "%s: %s" % (type(e).__name__, e)))
-            print("FAIL", name, e, flush=True)
-            return False
+        return run_case(report, name, fn)
 
     def link_state(side, after=-1e18):
         e = [x for x in ev[side].of("link", after)]
@@ -160,18 +108,18 @@ def check(a):
 
     def up():
         wait_for(lambda: link_state("rt1") == "healthy" and link_state("rt2") == "healthy", 90.0,
-                 "both links healthy (RT1 %s, RT2 %s)" % (link_state("rt1"), link_state("rt2")))
-        wait_for(lambda: all(sample(s) and sample(s)["have_state"] for s in ev), 30.0, "samples from both hosts")
+                 lambda: "both links healthy (RT1 %s, RT2 %s)" % (link_state("rt1"), link_state("rt2")), period=0.05)
+        wait_for(lambda: all(sample(s) and sample(s)["have_state"] for s in ev), 30.0, "samples from both hosts", period=0.05)
         figures["hosts_up_after_s"] = time.monotonic() - t_start
 
     def turning():
         def both_turning():
             s1, s2 = sample("rt1"), sample("rt2")
             return s1 and s2 and s1["tf"] > 0 and s2["tf"] > 0 and not s1["done"] and not s2["done"]
-        wait_for(both_turning, 90.0, "both tractors in the headland turn (T_F > 0)")
+        wait_for(both_turning, 90.0, "both tractors in the headland turn (T_F > 0)", period=0.05)
         # Cut while both move if that comes within 3 s (both turn and move together in this job).
         try:
-            wait_for(lambda: both_turning() and all(abs(sample(s)["v"]) > 0.05 for s in ev), 3.0, "both moving")
+            wait_for(lambda: both_turning() and all(abs(sample(s)["v"]) > 0.05 for s in ev), 3.0, "both moving", period=0.05)
         except AssertionError:
             pass
         for s in ev:
@@ -262,11 +210,11 @@ def check(a):
             subprocess.check_call(["ip", "-n", ns, "route", "replace", "224.0.0.0/4", "dev", dev])
         for s in ev:
             h = wait_for(lambda: next((e for e in ev[s].of("link", t_up) if e["state"] == "healthy"), None), 15.0,
-                         s + " link healthy again")
+                         s + " link healthy again", period=0.05)
             figures[s + "_link_healthy_after_s"] = round(h["t"] - t_up, 3)
         for s in ev:
             m = wait_for(lambda: next((x for x in ev[s].of("s", t_up) if abs(x["v"]) > 0.05), None), 30.0,
-                         s + " moving again")
+                         s + " moving again", period=0.05)
             figures[s + "_moving_after_s"] = round(m["t"] - t_up, 3)
             released = [e for e in ev[s].of("cmd", t_up) if not e["stop"]]
             assert released, s + " never released after the link returned"
@@ -340,20 +288,10 @@ def check(a):
     ok = ok and case("job_completes_on_both", completes)
     ok and case("no_collision_every_swath_once", metrics)
     figures["test_wall_s"] = round(time.monotonic() - t_start, 1)
-    print("figures:", json.dumps(figures, sort_keys=True), flush=True)
-    failures = sum(1 for c in cases if c[2])
-    with open(a.out, "w") as f:
-        f.write('<?xml version="1.0" encoding="utf-8"?>\n')
-        f.write('<testsuite name="two_host_job_test" tests="%d" failures="%d" errors="0" time="%.3f">\n'
-                % (len(cases), failures, time.monotonic() - t_start))
-        for name, secs, fail in cases:
-            f.write('  <testcase classname="two_host_job_test" name="%s" time="%.3f">' % (name, secs))
-            if fail:
-                f.write('<failure message=%s>%s</failure>' % (sax.quoteattr(fail[:300]), sax.escape(fail)))
-            f.write("</testcase>\n")
-        f.write("  <system-out>%s</system-out>\n" % sax.escape(json.dumps(figures, sort_keys=True)))
-        f.write("</testsuite>\n")
-    return 0 if failures == 0 and len(cases) == 7 else 1
+    for name, value in sorted(figures.items()):
+        report.measure(name, value, "")
+    report.write()
+    return 0 if report.failures() == 0 and len(report.cases) == 7 else 1
 
 
 def main():

@@ -13,55 +13,27 @@
 # RunRecorder over them (tractor_coop_job record): no collision, every swath once. Needs root.
 # Usage: two_host_job_test.sh <junit.xml>   (rate: $TCOOP_TWO_HOST_RATE, default 4)
 set -u
-OUT=$(realpath -m "${1:-/tmp/two_host_job_test.xml}")
-HERE=$(cd "$(dirname "$0")" && pwd)
-REPO=$(cd "$HERE/.." && pwd)
+source "$(dirname "$0")/../scripts/lib/systest_env.sh" "${1:-}" two_host_job_test
+source "$REPO/scripts/lib/netns.sh"
+HERE=$REPO/test
 NS1=tcoop_job1; NS2=tcoop_job2; V1=tcoop_jv1; V2=tcoop_jv2
 IP1=10.78.0.1; IP2=10.78.0.2
 URL="udpm://239.255.76.67:7667?ttl=1"  # each namespace has its own network: no clash with other runs
 RATE=${TCOOP_TWO_HOST_RATE:-4}
 PY=/usr/bin/python3
-export PATH=/usr/sbin:/usr/bin:/sbin:/bin:$PATH
-source "$REPO/scripts/lib/netns.sh"
 
-junit_error() {  # one failed testcase when the test cannot even start
-  cat > "$OUT" <<XML
-<?xml version="1.0" encoding="utf-8"?>
-<testsuite name="two_host_job_test" tests="1" failures="1" errors="0" skipped="0">
-  <testcase classname="two_host_job_test" name="setup"><failure message="$1">$1</failure></testcase>
-</testsuite>
-XML
-  echo "two_host_job_test: $1" >&2
-  exit 1
-}
-
-# ROS environment: inherited from scripts/test, else $TCOOP_WS's or the repo's devel space.
-if ! rospack find tractor_coop_sim > /dev/null 2>&1; then
-  for ws in "${TCOOP_WS:-}" "$REPO/catkin_ws"; do
-    [ -n "$ws" ] && [ -f "$ws/devel/setup.bash" ] && { set +u; source "$ws/devel/setup.bash"; set -u; break; }
-  done
-fi
-rospack find tractor_coop_sim > /dev/null 2>&1 || junit_error "tractor_coop_sim not found: build and source the workspace"
-[ "$(id -u)" -eq 0 ] || junit_error "needs root for ip netns"
+rospack find tractor_coop_sim > /dev/null 2>&1 || systest_setup_failed "tractor_coop_sim not found: build and source the workspace"
+[ "$(id -u)" -eq 0 ] || systest_setup_failed "needs root for ip netns"
 KEYGEN=$(catkin_find --first-only --libexec tractor_coop_link tractor_coop_keygen 2> /dev/null)
 JOB=$(catkin_find --first-only --libexec tractor_coop_sim tractor_coop_job 2> /dev/null)
-[ -x "$KEYGEN" ] || junit_error "tractor_coop_keygen not built"
-{ [ -x "$JOB" ] && "$JOB" --help | grep -q "record FILE"; } || junit_error "tractor_coop_job with 'record' not built"
+[ -x "$KEYGEN" ] || systest_setup_failed "tractor_coop_keygen not built"
+{ [ -x "$JOB" ] && "$JOB" --help | grep -q "record FILE"; } || systest_setup_failed "tractor_coop_job with 'record' not built"
 $PY -c "import rospy, geometry_msgs.msg, tractor_coop_msgs.msg" 2> /dev/null ||
-  junit_error "python3 ROS modules missing (tractor_coop_msgs)"
+  systest_setup_failed "python3 ROS modules missing (tractor_coop_msgs)"
 
-TMP=$(mktemp -d /tmp/tcoop_two_host_job.XXXXXX)
-PIDS=()
-cleanup() {  # SIGINT to everything, 5 s for all of it to exit (one deadline), then SIGKILL
-  local deadline=$((SECONDS + 5)) pid alive
-  for pid in "${PIDS[@]}"; do kill -INT "$pid" 2> /dev/null; done
-  while [ $SECONDS -lt $deadline ]; do
-    alive=0
-    for pid in "${PIDS[@]}"; do kill -0 "$pid" 2> /dev/null && alive=1; done
-    [ $alive -eq 0 ] && break
-    sleep 0.1
-  done
-  for pid in "${PIDS[@]}"; do kill -KILL "$pid" 2> /dev/null; done
+NETNS_TMP=$(mktemp -d /tmp/tcoop_two_host_job.XXXXXX); TMP=$NETNS_TMP
+cleanup() {
+  netns_stop_all
   netns_teardown $NS1 $NS2 $V1
   [ "${KEEP_TMP:-0}" = 1 ] || rm -rf "$TMP"
 }
@@ -70,16 +42,8 @@ trap 'exit 130' INT TERM
 
 stage() { echo "two_host_job_test: [${SECONDS} s] $*"; }
 stage "checks done"
-netns_setup $NS1 $NS2 $V1 $V2 $IP1 $IP2 || junit_error "network namespace set-up failed"
-"$KEYGEN" "$TMP/pair.key" > /dev/null || junit_error "keygen failed"
-
-inns() {  # inns <ns> <ip> <log> cmd...: runs cmd in the namespace with that host's ROS master
-  local ns=$1 ip=$2 log=$3; shift 3
-  # Each "computer" has its own ROS_HOME and log directory, as on two machines.
-  ip netns exec "$ns" env ROS_MASTER_URI="http://$ip:11311" ROS_IP="$ip" ROS_HOSTNAME="$ip" \
-    ROS_HOME="$TMP/ros_$ns" ROS_LOG_DIR="$TMP/ros_$ns/log" "$@" > "$log" 2>&1 &
-  PIDS+=($!)
-}
+netns_setup $NS1 $NS2 $V1 $V2 $IP1 $IP2 || systest_setup_failed "network namespace set-up failed"
+"$KEYGEN" "$TMP/pair.key" > /dev/null || systest_setup_failed "keygen failed"
 
 # Everything starts at once (start-up is most of the wall time on a loaded machine): a bare master
 # per host (rosmaster: one Python start instead of roscore's two, and no rosout needed), the agents
@@ -88,24 +52,24 @@ inns() {  # inns <ns> <ip> <log> cmd...: runs cmd in the namespace with that hos
 # healthy, i.e. before both hosts are up, so the agents see the whole job. The loopback CAN buses
 # are unix sockets in one directory of the shared file system: the run id makes their names unique.
 RUN_ID=$(cat /proc/sys/kernel/random/uuid)
-inns $NS1 $IP1 "$TMP/master_rt1.log" rosmaster --core -p 11311
-inns $NS2 $IP2 "$TMP/master_rt2.log" rosmaster --core -p 11311
-inns $NS1 $IP1 "$TMP/agent_rt1.log" $PY "$HERE/two_host_job_check.py" agent rt1 "$TMP/events_rt1.jsonl"
-inns $NS2 $IP2 "$TMP/agent_rt2.log" $PY "$HERE/two_host_job_check.py" agent rt2 "$TMP/events_rt2.jsonl"
+netns_run $NS1 $IP1 "$TMP/master_rt1.log" rosmaster --core -p 11311
+netns_run $NS2 $IP2 "$TMP/master_rt2.log" rosmaster --core -p 11311
+netns_run $NS1 $IP1 "$TMP/agent_rt1.log" $PY "$HERE/two_host_job_check.py" agent rt1 "$TMP/events_rt1.jsonl"
+netns_run $NS2 $IP2 "$TMP/agent_rt2.log" $PY "$HERE/two_host_job_check.py" agent rt2 "$TMP/events_rt2.jsonl"
 for id in rt1 rt2; do
   if [ $id = rt1 ]; then ns=$NS1; ip=$IP1; else ns=$NS2; ip=$IP2; fi
   mkdir -p "$TMP/$id"
-  inns $ns $ip "$TMP/roslaunch_$id.log" roslaunch --wait --run_id "$RUN_ID" "$REPO/launch/sim_host_$id.launch" \
+  netns_run $ns $ip "$TMP/roslaunch_$id.log" roslaunch --wait --run_id "$RUN_ID" "$REPO/launch/sim_host_$id.launch" \
     scenario:="$REPO/config/scenarios/test_short_pair.yaml" out:="$TMP/$id" rate:="$RATE" \
     run_id:="job$$" lcm_url:="$URL" key_file:="$TMP/pair.key"
 done
 stage "started the masters, agents and hosts"
-netns_wait_master $NS1 $IP1 30 || junit_error "ROS master in $NS1 did not come up within 30 s: $(tail -n 5 "$TMP/master_rt1.log" | tr '\n' ' ')"
-netns_wait_master $NS2 $IP2 30 || junit_error "ROS master in $NS2 did not come up within 30 s: $(tail -n 5 "$TMP/master_rt2.log" | tr '\n' ' ')"
+netns_wait_master $NS1 $IP1 30 || systest_setup_failed "ROS master in $NS1 did not come up within 30 s: $(tail -n 5 "$TMP/master_rt1.log" | tr '\n' ' ')"
+netns_wait_master $NS2 $IP2 30 || systest_setup_failed "ROS master in $NS2 did not come up within 30 s: $(tail -n 5 "$TMP/master_rt2.log" | tr '\n' ' ')"
 stage "both masters answer"
 $PY "$HERE/two_host_job_check.py" check --out "$OUT" --dir "$TMP" --ns1 $NS1 --ns2 $NS2 --veth1 $V1 --veth2 $V2 \
   --rate "$RATE" --job-tool "$JOB" --scenario "$TMP/rt2/scenario.yaml" &
-PIDS+=($!)
+NETNS_PIDS+=($!)
 wait $!  # in the background so a SIGINT / SIGTERM runs the cleanup trap at once, not after the checker
 rc=$?
 echo "two_host_job_test: exit $rc after ${SECONDS} s (before cleanup)"

@@ -38,3 +38,30 @@ netns_wait_master() {
   done
   return 1
 }
+
+# netns_run NS IP LOG CMD...: CMD in the background inside NS, output to LOG, with that host's ROS
+# master (http://IP:11311) and a ROS_HOME and log directory of its own under $NETNS_TMP, as on two
+# machines (two masters on port 11311 must not share roscore-11311.pid: a start-up race seen in CI);
+# its pid is added to NETNS_PIDS.
+NETNS_PIDS=()
+netns_run() {
+  local ns=$1 ip=$2 log=$3; shift 3
+  ip netns exec "$ns" env ROS_MASTER_URI="http://$ip:11311" ROS_IP="$ip" ROS_HOSTNAME="$ip" \
+    ROS_HOME="$NETNS_TMP/ros_$ns" ROS_LOG_DIR="$NETNS_TMP/ros_$ns/log" "$@" > "$log" 2>&1 &
+  NETNS_PIDS+=($!)
+}
+
+# netns_stop_all: SIGINT to every NETNS_PIDS process, 5 s in all for them to exit (one deadline),
+# then SIGKILL.
+netns_stop_all() {
+  local deadline=$((SECONDS + 5)) pid alive
+  for pid in "${NETNS_PIDS[@]}"; do kill -INT "$pid" 2> /dev/null; done
+  while [ $SECONDS -lt $deadline ]; do
+    alive=0
+    for pid in "${NETNS_PIDS[@]}"; do kill -0 "$pid" 2> /dev/null && alive=1; done
+    [ $alive -eq 0 ] && break
+    sleep 0.1
+  done
+  for pid in "${NETNS_PIDS[@]}"; do kill -KILL "$pid" 2> /dev/null; done
+  return 0
+}

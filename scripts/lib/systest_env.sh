@@ -1,7 +1,7 @@
 # Sourced by each system test under test/ (`test/<name>_test.sh <junit.xml>`, run by scripts/test):
 # sets OUT (the JUnit file, absolute; default /tmp/<name>.xml), REPO, Debian's PATH first, the ROS
 # environment (inherited from scripts/test, else $TCOOP_WS's or the repository's devel space) and
-# scripts/lib on PYTHONPATH (fault_harness.py).
+# scripts/lib on PYTHONPATH (fault_harness.py, check_util.py); systest_setup_failed.
 # usage: source "$(dirname "$0")/../scripts/lib/systest_env.sh" "${1:-}" <name>
 OUT=$(realpath -m "${1:-/tmp/$2.xml}")
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -12,3 +12,13 @@ if ! rospack find tractor_coop_gnss > /dev/null 2>&1; then
   done
 fi
 export PYTHONPATH="$REPO/scripts/lib${PYTHONPATH:+:$PYTHONPATH}"
+
+# systest_setup_failed MESSAGE: for a test that cannot even start: $OUT with one failed case "setup"
+# (fault_harness.Report), the message on stderr, exit 1.
+SYSTEST_NAME=${2:-system_test}
+systest_setup_failed() {
+  /usr/bin/python3 -c 'import sys; from fault_harness import Report; r = Report(sys.argv[1], sys.argv[2]); r.check("setup", False, sys.argv[3]); r.write()' \
+    "$SYSTEST_NAME" "$OUT" "$1" > /dev/null
+  echo "$SYSTEST_NAME: $1" >&2
+  exit 1
+}

@@ -16,89 +16,73 @@ import os
 import queue
 import shutil
 import signal
-import socket
 import subprocess
 import sys
 import tempfile
 import threading
 import time
 import xml.etree.ElementTree as ET
-import xml.sax.saxutils as su
+
+from check_util import stop_processes, wait_master
+from fault_harness import Report, free_port, tool
 
 out_file, repo = sys.argv[1], sys.argv[2]
-cases = []  # (name, failure or None)
+report = Report("config_validation_test", out_file)
 tmp = tempfile.mkdtemp(prefix="tcoop_cfgval.")
 procs = []
 CAN_NAME = "CAN_NAME:"  # prefix: the output must name the parameter ~can_interface and the value
 
 
+def case(name, failure):
+    """One test case: passed when failure is None."""
+    report.check(name, failure is None, failure)
+
+
 def find(pkg, exe):
-    p = subprocess.run(["catkin_find", "--first-only", pkg, exe], stdout=subprocess.PIPE, text=True)
-    path = p.stdout.strip()
+    path = tool(pkg, exe)
     return path if path and os.access(path, os.X_OK) else None
 
 
 def finish(code):
-    for p in procs:
-        if p.poll() is None:
-            p.send_signal(signal.SIGINT)
-    for p in procs:
-        try:
-            p.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            p.kill()
+    stop_processes(procs, 10)
     shutil.rmtree(tmp, ignore_errors=True)
-    failures = sum(1 for _, f in cases if f is not None)
-    with open(out_file, "w") as f:
-        f.write('<?xml version="1.0" encoding="utf-8"?>\n<testsuite name="config_validation_test" tests="%d" '
-                'failures="%d" errors="0" skipped="0">\n' % (len(cases), failures))
-        for name, failure in cases:
-            f.write('  <testcase classname="config_validation_test" name=%s>' % su.quoteattr(name))
-            if failure is not None:
-                f.write('<failure message=%s>%s</failure>' % (su.quoteattr(failure[:200]), su.escape(failure)))
-            f.write('</testcase>\n')
-        f.write('</testsuite>\n')
-    print("config_validation_test: %d cases, %d failed" % (len(cases), failures))
-    sys.exit(1 if failures or code else 0)
+    report.write()
+    print("config_validation_test: %d cases, %d failed" % (len(report.cases), report.failures()))
+    sys.exit(1 if report.failures() or code else 0)
 
 
 # ---- 1. the table (gtest) -------------------------------------------------------------------
 table = find("tractor_coop_gnss", "config_validation_test")
 if table is None:
-    cases.append(("table.build", "config_validation_test not built (tractor_coop_gnss with CATKIN_ENABLE_TESTING)"))
+    case("table.build", "config_validation_test not built (tractor_coop_gnss with CATKIN_ENABLE_TESTING)")
 else:
     xml_out = os.path.join(tmp, "table.xml")
     p = subprocess.run([table, "--gtest_output=xml:" + xml_out], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                        text=True, timeout=600)
     print(p.stdout[-6000:])
     try:
-        for case in ET.parse(xml_out).getroot().iter("testcase"):
-            fail = case.find("failure")
-            cases.append(("table." + case.get("classname", "") + "." + case.get("name", ""),
-                          None if fail is None else (fail.get("message") or "failed")))
+        for tc in ET.parse(xml_out).getroot().iter("testcase"):
+            fail = tc.find("failure")
+            case("table." + tc.get("classname", "") + "." + tc.get("name", ""),
+                 None if fail is None else (fail.get("message") or "failed"))
     except (OSError, ET.ParseError) as e:
-        cases.append(("table.run", "no result from %s (exit %d): %s" % (table, p.returncode, e)))
+        case("table.run", "no result from %s (exit %d): %s" % (table, p.returncode, e))
 
 # ---- 2. the navigator node ------------------------------------------------------------------
 navigator = find("tractor_coop_nav", "navigator")
 dump = find("tractor_coop_can", "loopback_can")
 if navigator is None or dump is None:
-    cases.append(("navigator.build", "navigator or loopback_can not built"))
+    case("navigator.build", "navigator or loopback_can not built")
     finish(1)
 
-with socket.socket() as s:  # a free port for a private roscore
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
+port = free_port()  # a private roscore
 env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_HOSTNAME="127.0.0.1",
            ROS_LOG_DIR=os.path.join(tmp, "log"))
 procs.append(subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
                               stderr=subprocess.DEVNULL, start_new_session=True))
-deadline = time.monotonic() + 60
-while subprocess.run(["rosparam", "list"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode:
-    if time.monotonic() > deadline:
-        cases.append(("navigator.roscore", "roscore did not come up in 60 s"))
-        finish(1)
-    time.sleep(0.2)  # polling the master's start, not synchronising on it
+if not wait_master(60, procs[-1], env):
+    case("navigator.roscore", "roscore did not come up in 60 s")
+    finish(1)
 
 bus = "cfgcheck_%d" % os.getpid()
 listener = subprocess.Popen([dump, "dump", bus], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
@@ -108,7 +92,7 @@ lines = queue.Queue()
 threading.Thread(target=lambda: [lines.put(l) for l in listener.stdout], daemon=True).start()
 first = lines.get(timeout=30)
 if not first.startswith("# listening"):
-    cases.append(("navigator.listener", "loopback_can dump did not start: " + first))
+    case("navigator.listener", "loopback_can dump did not start: " + first)
     finish(1)
 frames = []
 
@@ -119,6 +103,18 @@ def drain():
             frames.append(lines.get_nowait())
         except queue.Empty:
             return
+
+
+def first_frame(proc, timeout=30.0):
+    """The first frame line on the bus after drain(), while proc runs, or None after timeout s."""
+    drain()
+    end = time.monotonic() + timeout
+    while time.monotonic() < end and proc.poll() is None:
+        try:
+            return lines.get(timeout=1.0)
+        except queue.Empty:
+            pass
+    return None
 
 
 scenario = os.path.join(repo, "config", "scenarios", "adjacent_rectangle.yaml")
@@ -216,27 +212,18 @@ for name, override, expected in bad_runs:
         failure = "output does not name %s: %s" % (expected, text.strip()[-600:])
     elif sent:
         failure = "%d CAN frames on the bus before the exit: %s" % (sent, frames[before:before + 3])
-    cases.append(("navigator." + name, failure))
-    print("navigator %-32s rc=%s frames=%d %s" % (name, rc, sent, "ok" if failure is None else "FAILED: " + failure))
-    print("   " + (text.strip().splitlines() or [""])[-1][:300])
+    print("navigator %s: rc=%s frames=%d; %s" % (name, rc, sent, (text.strip().splitlines() or [""])[-1][:300]))
+    case("navigator." + name, failure)
 
 # Control: good parameters put command frames on the bus the listener watches.
 control = subprocess.Popen(navigator_args(good, "nav_control"), env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                            start_new_session=True)
 procs.append(control)
-drain()
-before = len(frames)
-seen = None
-deadline = time.monotonic() + 30
-while time.monotonic() < deadline and control.poll() is None:
-    try:
-        seen = lines.get(timeout=1.0)
-        break
-    except queue.Empty:
-        pass
-failure = None if seen else "no frame on %s from a navigator with good parameters (exit %s)" % (bus, control.poll())
-cases.append(("navigator.control_good_parameters_send_frames", failure))
-print("navigator control: %s" % (("first frame " + seen.strip()) if seen else failure))
+seen = first_frame(control)
+if seen:
+    print("navigator control: first frame " + seen.strip())
+case("navigator.control_good_parameters_send_frames",
+     None if seen else "no frame on %s from a navigator with good parameters (exit %s)" % (bus, control.poll()))
 control.send_signal(signal.SIGINT)
 try:
     control.wait(timeout=20)
@@ -256,15 +243,7 @@ params["journal_file"] = old_plan
 fresh = subprocess.Popen(navigator_args(params, "nav_old_journal"), env=env, stdout=subprocess.PIPE,
                          stderr=subprocess.STDOUT, text=True, start_new_session=True)
 procs.append(fresh)
-drain()
-seen = None
-deadline = time.monotonic() + 30
-while time.monotonic() < deadline and fresh.poll() is None:
-    try:
-        seen = lines.get(timeout=1.0)
-        break
-    except queue.Empty:
-        pass
+seen = first_frame(fresh)
 fresh.send_signal(signal.SIGINT)
 try:
     text = fresh.communicate(timeout=20)[0]
@@ -280,7 +259,6 @@ elif "not resumed" not in text:
     failure = "no log line saying why the journal was not resumed: %s" % text[-400:]
 elif "route_fingerprint 1\n" in journal_now or "completed 1" in journal_now:
     failure = "the old record was not replaced by the new job's: %s" % journal_now
-cases.append(("navigator.old_or_completed_journal_is_not_resumed", failure))
-print("navigator with another plan's journal: %s" % ("started fresh" if failure is None else failure))
+case("navigator.old_or_completed_journal_is_not_resumed", failure)
 finish(0)
 PY

@@ -15,12 +15,19 @@ import os
 import subprocess
 import sys
 import tempfile
-import xml.sax.saxutils as su
 
 import yaml
 
+from fault_harness import Report
+
 out_file, repo = sys.argv[1], sys.argv[2]
-cases = []  # (name, failure message or None)
+report = Report("launch_check_test", out_file)
+
+
+def case(name, failure):
+    """One test case: passed when failure is None."""
+    report.check(name, failure is None, failure)
+
 
 # Argument sets per launch file and the nodes each must start. Files not listed get one default case.
 VARIANTS = {
@@ -135,7 +142,7 @@ def check(path, args, expected, absent, label):
 files = sorted(glob.glob(os.path.join(repo, "launch", "*.launch")) +
                glob.glob(os.path.join(repo, "catkin_ws", "src", "*", "launch", "*.launch")))
 if not files:
-    cases.append(("no_launch_files", "no launch files found under %s" % repo))
+    case("no_launch_files", "no launch files found under %s" % repo)
 for path in files:
     base = os.path.basename(path)
     rel = os.path.relpath(path, repo)
@@ -145,8 +152,7 @@ for path in files:
             failure = check(path, args, expected, ABSENT.get((base, i), []), label)
         except Exception as e:  # noqa: BLE001 - a crash of the check is a failed case
             failure = "check crashed: %r" % e
-        cases.append((label, failure))
-        print("%-70s %s" % (label, "ok" if failure is None else "FAILED: " + failure), flush=True)
+        case(label, failure)
 
 # The checker itself must fail on a broken launch file: an unknown executable and a missing file.
 with tempfile.TemporaryDirectory() as tmp:
@@ -160,21 +166,9 @@ with tempfile.TemporaryDirectory() as tmp:
         errors = [str(e)]
     wanted = ["no_such_navigator", "no_such_scenario.yaml"]
     miss = [w for w in wanted if not any(w in e for e in errors)]
-    cases.append(("checker_rejects_broken_launch",
-                  None if not miss else "checker did not report %s (errors: %s)" % (miss, errors)))
-    print("%-70s %s" % ("checker_rejects_broken_launch", "ok" if not miss else "FAILED"), flush=True)
+    case("checker_rejects_broken_launch", None if not miss else "checker did not report %s (errors: %s)" % (miss, errors))
 
-failures = sum(1 for _, f in cases if f is not None)
-with open(out_file, "w") as f:
-    f.write('<?xml version="1.0" encoding="utf-8"?>\n')
-    f.write('<testsuite name="launch_check_test" tests="%d" failures="%d" errors="0" skipped="0">\n'
-            % (len(cases), failures))
-    for name, failure in cases:
-        f.write('  <testcase classname="launch_check_test" name=%s>' % su.quoteattr(name))
-        if failure is not None:
-            f.write('<failure message=%s>%s</failure>' % (su.quoteattr(failure[:200]), su.escape(failure)))
-        f.write('</testcase>\n')
-    f.write('</testsuite>\n')
-print("launch_check_test: %d cases, %d failed" % (len(cases), failures))
-sys.exit(1 if failures else 0)
+report.write()
+print("launch_check_test: %d cases, %d failed" % (len(report.cases), report.failures()))
+sys.exit(1 if report.failures() else 0)
 PY

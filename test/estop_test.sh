@@ -61,6 +61,33 @@ def find(levels, *words):
     return None
 
 
+def standstill_after(run, rt, since, timeout=30.0):
+    """Sim time of rt's first ground-truth standstill after `since` (PairRun.stop_after), polled for
+    up to `timeout` wall seconds; None when it did not come to stand."""
+    end = time.monotonic() + timeout
+    while True:
+        t_stop = run.stop_after(rt, since, eps=0.02, hold=1.0)
+        if t_stop is not None or time.monotonic() >= end:
+            return t_stop
+        run.wait_for(lambda: False, 0.2)  # polling the recorded ground truth
+
+
+def resume_and_release(run, resume_pub, prefix="", where=""):
+    """An operator resume on resume_pub; the cases <prefix><rt>_released: each tractor stops
+    reporting the e-stop within 30 s. Returns the sim time of the resume."""
+    from tractor_coop_msgs.msg import EmergencyStopResume
+    r = EmergencyStopResume()
+    r.source = "estop_test operator"
+    resume_pub.publish(r)
+    t_resume = run.sim_now()
+    for rt in run.TRACTORS:
+        ok = run.wait_for(lambda rt=rt: run.states[rt] and not run.states[rt][-1][1].status.startswith("emergency stop"),
+                          30.0)
+        run.report.check("%s%s_released" % (prefix, rt), ok, "%s still reports the e-stop 30 s after the resume%s" % (
+            rt, where))
+    return t_resume
+
+
 def body(run):
     from diagnostic_msgs.msg import DiagnosticArray
     from std_msgs.msg import String
@@ -112,12 +139,7 @@ def body(run):
     stops = {}
     for rt in run.TRACTORS:
         run.wait_for(lambda rt=rt: run.states[rt] and run.states[rt][-1][1].status.startswith("emergency stop"), 30.0)
-        end = time.monotonic() + 30.0
-        t_stop = None
-        while t_stop is None and time.monotonic() < end:
-            t_stop = run.stop_after(rt, t0, eps=0.02, hold=1.0)
-            if t_stop is None:
-                run.wait_for(lambda: False, 0.2)  # polling the recorded ground truth
+        t_stop = standstill_after(run, rt, t0)
         stops[rt] = t_stop
         # This tractor's own latch (its navigator's estop_state stamp): braking is asserted from it,
         # the relay (RT1) separately.
@@ -197,14 +219,7 @@ def body(run):
                   "moved at %s s / status %r after the link outage" % (again, st and st.status))
 
     # ---- explicit resume on RT1 only: both move again, the job completes ----------------------
-    r = EmergencyStopResume()
-    r.source = "estop_test operator"
-    resume.publish(r)
-    t_resume = run.sim_now()
-    for rt in run.TRACTORS:
-        ok = run.wait_for(lambda rt=rt: run.states[rt] and not run.states[rt][-1][1].status.startswith("emergency stop"),
-                          30.0)
-        rep.check("%s_released" % rt, ok, "%s still reports the e-stop 30 s after the resume" % rt)
+    t_resume = resume_and_release(run, resume)
     end = time.monotonic() + 60.0
     moving = {}
     while len(moving) < 2 and time.monotonic() < end:
@@ -218,12 +233,12 @@ def body(run):
         if rt in moving:
             rep.measure("%s_moving_after_resume" % rt, moving[rt] - t_resume, "s sim")
         rep.check("%s_moves_after_resume" % rt, rt in moving, "%s did not move within 60 s of the resume" % rt)
-    reverse_direction(run, pub_rt1, resume_rt2, EmergencyStop, EmergencyStopResume)
+    reverse_direction(run, pub_rt1, resume_rt2, EmergencyStop)
     metrics = run.wait_done(240.0)
     run.check_safe_and_covered(metrics)
 
 
-def reverse_direction(run, pub, resume, EmergencyStop, EmergencyStopResume):
+def reverse_direction(run, pub, resume, EmergencyStop):
     """The other wire direction: on RT1's second pass an e-stop on RT1 only (/rt1/estop) reaches RT2
     through RT1's state flags over the link, and a resume on RT2 only (/rt2/estop_resume) reaches RT1
     through the server's commands. RT2 may already stand (held by the cooperation): then it must
@@ -253,12 +268,7 @@ def reverse_direction(run, pub, resume, EmergencyStop, EmergencyStopResume):
     stops = {}
     for rt, latch in (("rt1", t1), ("rt2", t2)):
         bound = v0[rt] / max_decel(rt) + LOCAL_LATENCY
-        end = time.monotonic() + 30.0
-        t_stop = None
-        while t_stop is None and time.monotonic() < end:
-            t_stop = run.stop_after(rt, latch - 0.5, eps=0.02, hold=1.0)
-            if t_stop is None:
-                run.wait_for(lambda: False, 0.2)  # polling the recorded ground truth
+        t_stop = standstill_after(run, rt, latch - 0.5)
         stops[rt] = t_stop
         braking = None if t_stop is None else max(0.0, t_stop - latch)
         if braking is not None:
@@ -274,14 +284,7 @@ def reverse_direction(run, pub, resume, EmergencyStop, EmergencyStopResume):
     for rt in run.TRACTORS:
         again = run.moving_again_after(rt, stops[rt] + 0.5, eps=0.02)
         rep.check("second_%s_stays_stopped" % rt, again is None, "moved again at %s s without a resume" % again)
-    r = EmergencyStopResume()
-    r.source = "estop_test operator"
-    resume.publish(r)
-    t_resume = run.sim_now()
-    for rt in run.TRACTORS:
-        ok = run.wait_for(lambda rt=rt: run.states[rt] and not run.states[rt][-1][1].status.startswith("emergency stop"),
-                          30.0)
-        rep.check("second_%s_released" % rt, ok, "%s still reports the e-stop 30 s after the resume on RT2" % rt)
+    t_resume = resume_and_release(run, resume, "second_", " on RT2")
     # RT1 has pass left to drive: it must move again (RT2 may be held by the cooperation behind it).
     ok = run.wait_for(lambda: run.moving_again_after("rt1", t_resume, eps=0.1) is not None, 60.0)
     if ok:

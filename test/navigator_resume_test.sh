@@ -18,16 +18,16 @@ import os
 import re
 import shutil
 import signal
-import socket
 import subprocess
 import sys
 import tempfile
 import threading
 import time
 
+from check_util import stop_processes, wait_master
+from fault_harness import Report, free_port, tool
+
 out_file, repo = sys.argv[1], sys.argv[2]
-sys.path.insert(0, os.path.join(repo, "scripts", "lib"))
-from fault_harness import Report  # noqa: E402 - the shared JUnit writer of the fault tests
 
 report = Report("navigator_resume_test", out_file)
 tmp = tempfile.mkdtemp(prefix="tcoop_resume.")
@@ -35,14 +35,7 @@ procs = []
 
 
 def finish():
-    for p in procs:
-        if p.poll() is None:
-            p.send_signal(signal.SIGINT)
-    for p in procs:
-        try:
-            p.wait(timeout=15)
-        except subprocess.TimeoutExpired:
-            os.killpg(p.pid, signal.SIGKILL)
+    stop_processes(procs, 15)
     report.write()
     failures = report.failures()
     print("navigator_resume_test: %d cases, %d failed (logs in %s)" % (len(report.cases), failures, tmp))
@@ -52,12 +45,6 @@ def finish():
 
 
 check = report.check
-
-
-def tool(pkg, exe):
-    p = subprocess.run(["catkin_find", "--first-only", pkg, exe], stdout=subprocess.PIPE, text=True)
-    return p.stdout.strip()
-
 
 job_tool = tool("tractor_coop_sim", "tractor_coop_job")
 if not (job_tool and os.access(job_tool, os.X_OK)):
@@ -75,44 +62,34 @@ start = {k.lstrip("_"): v for k, v in (a.split(":=") for a in pose)}
 journal = os.path.join(tmp, "rt1.journal")
 bus = "resume_%d" % os.getpid()
 launch = os.path.join(tmp, "resume.launch")
-with open(launch, "w") as f:
-    f.write("""<launch>
-  <group ns="rt1">
-    <node name="ecu_stub" pkg="tractor_coop_can" type="ecu_stub" required="true" output="screen">
-      <param name="driver" value="loopback"/>
-      <param name="bus" value="{bus}"/>
-      <param name="tractor_config" value="{repo}/config/tractors/rt1.yaml"/>
-      <param name="seed" value="3"/>
-      <param name="start_x" value="{x}"/>
-      <param name="start_y" value="{y}"/>
-      <param name="start_yaw" value="{yaw}"/>
-    </node>
-    <node name="navigator" pkg="tractor_coop_nav" type="navigator" respawn="true" respawn_delay="1.0" output="screen">
-      <param name="tractor_id" value="rt1"/>
-      <param name="scenario_file" value="{scenario}"/>
-      <param name="can_driver" value="loopback"/>
-      <param name="can_interface" value="{bus}"/>
-      <param name="journal_file" value="{journal}"/>
-    </node>
-  </group>
-</launch>
-""".format(bus=bus, repo=repo, x=float(start["start_x"]), y=float(start["start_y"]), yaw=float(start["start_yaw"]),
-           scenario=scenario, journal=journal))
 
-with socket.socket() as s:
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
+
+def params(**kv):
+    """<param> lines of a node in the launch file."""
+    return "".join('      <param name="%s" value="%s"/>\n' % item for item in kv.items())
+
+
+with open(launch, "w") as f:
+    f.write('<launch>\n  <group ns="rt1">\n'
+            '    <node name="ecu_stub" pkg="tractor_coop_can" type="ecu_stub" required="true" output="screen">\n' +
+            params(driver="loopback", bus=bus, tractor_config=repo + "/config/tractors/rt1.yaml", seed=3,
+                   start_x=float(start["start_x"]), start_y=float(start["start_y"]), start_yaw=float(start["start_yaw"])) +
+            '    </node>\n'
+            '    <node name="navigator" pkg="tractor_coop_nav" type="navigator" respawn="true" respawn_delay="1.0" '
+            'output="screen">\n' +
+            params(tractor_id="rt1", scenario_file=scenario, can_driver="loopback", can_interface=bus,
+                   journal_file=journal) +
+            '    </node>\n  </group>\n</launch>\n')
+
+port = free_port()
 os.environ.update(ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_HOSTNAME="127.0.0.1",
                   ROS_LOG_DIR=os.path.join(tmp, "log"))
 log = open(os.path.join(tmp, "roslaunch.log"), "w")
 procs.append(subprocess.Popen(["roslaunch", "-p", str(port), launch], stdout=log, stderr=subprocess.STDOUT,
                               start_new_session=True))
-deadline = time.monotonic() + 60
-while subprocess.run(["rosparam", "list"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode:
-    if time.monotonic() > deadline or procs[-1].poll() is not None:
-        check("setup", False, "roslaunch / roscore did not come up (see %s)" % log.name)
-        finish()
-    time.sleep(0.2)  # polling the master's start
+if not wait_master(60, procs[-1]):
+    check("setup", False, "roslaunch / roscore did not come up (see %s)" % log.name)
+    finish()
 
 import rospy  # noqa: E402 - after ROS_MASTER_URI is set
 from geometry_msgs.msg import PoseStamped  # noqa: E402

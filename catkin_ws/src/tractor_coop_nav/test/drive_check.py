@@ -2,14 +2,19 @@
 """Checks a navigator + stub ECU run: turn states in order, lateral RMS, CAN traffic per PGN."""
 import math
 import os
+import sys
 import threading
-import time
 import unittest
 
 import rospy
 import rostest
 from geometry_msgs.msg import PoseStamped
 from tractor_coop_msgs.msg import TractorState
+
+# The polling helpers shared by the Python checks are in the repository's scripts/lib.
+REPO = os.path.realpath(os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "..", ".."))
+sys.path.insert(0, os.path.join(REPO, "scripts", "lib"))
+from check_util import wait_ros as wait_for  # noqa: E402
 
 PGNS = {0xAD00: "GuidanceSystemCommand", 0xFD43: "MachineSelectedSpeedCommand",
         0xAC00: "GuidanceMachineInfo", 0xFE48: "WheelBasedSpeedDistance"}
@@ -53,19 +58,11 @@ class DriveCheck(unittest.TestCase):
                 self.abs_sum += abs(e)
                 self.n += 1
 
-    def wait_for(self, pred, timeout):
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline and not rospy.is_shutdown():
-            if pred():
-                return True
-            time.sleep(0.05)  # polling interval
-        return pred()
-
     def test_drive(self):
-        done = self.wait_for(lambda: self.state is not None and self.state.route_done, 200.0)
+        wait_for(lambda: self.state is not None and self.state.route_done, 200.0,
+                 lambda: "the route's end (turn states so far %s)" % self.states, period=0.05)
         with self.lock:
             states, n, sq, abs_sum = list(self.states), self.n, self.sq, self.abs_sum
-        self.assertTrue(done, "route not finished; turn states so far %s" % states)
         # Working, the planned reversing 9-state turn (3 = reverse C->D since w < 2r), working.
         self.assertEqual(states, [0, 1, 2, 3, 5, 6, 7, 8, 9, 0])
         self.assertGreater(n, 100)

@@ -2,8 +2,8 @@
 """Kills the navigator mid-pass with SIGKILL and checks the stub ECU's command-loss stop."""
 import os
 import signal
+import sys
 import threading
-import time
 import unittest
 import xmlrpc.client
 
@@ -11,6 +11,11 @@ import rosgraph
 import rospy
 import rostest
 from tractor_coop_msgs.msg import EcuStatus, TractorState
+
+# The polling helpers shared by the Python checks are in the repository's scripts/lib.
+REPO = os.path.realpath(os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "..", ".."))
+sys.path.insert(0, os.path.join(REPO, "scripts", "lib"))
+from check_util import wait_ros as wait_for  # noqa: E402
 
 COMMAND_TIMEOUT = 0.3  # s, ISO 11783-7 receivers
 
@@ -31,19 +36,10 @@ class EcuTimeout(unittest.TestCase):
         with self.lock:
             self.ecu.append(m)
 
-    def wait_for(self, pred, timeout):
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline and not rospy.is_shutdown():
-            if pred():
-                return True
-            time.sleep(0.02)  # polling interval
-        return pred()
-
     def test_stop_on_command_loss(self):
         # Mid-pass at work speed.
-        self.assertTrue(self.wait_for(lambda: self.state is not None and self.state.turn_state == 0
-                                      and self.state.d1 < 25.0 and self.state.speed > 0.75, 60.0),
-                        "tractor never reached work speed mid-pass")
+        wait_for(lambda: self.state is not None and self.state.turn_state == 0 and self.state.d1 < 25.0
+                 and self.state.speed > 0.75, 60.0, "the tractor at work speed mid-pass", period=0.02)
         master = rosgraph.Master("/ecu_timeout_check")
         uri = master.lookupNode("/rt1/navigator")
         _, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/ecu_timeout_check")
@@ -54,7 +50,7 @@ class EcuTimeout(unittest.TestCase):
         def holding():
             with self.lock:
                 return any(s.commands_lost and s.holding for s in self.ecu[killed_at:])
-        self.assertTrue(self.wait_for(holding, 30.0), "ECU never noticed the lost commands")
+        wait_for(holding, 30.0, "the ECU holding for the lost commands", period=0.02)
         with self.lock:
             first = next(s for s in self.ecu[killed_at:] if s.commands_lost and s.holding)
         delay = (first.hold_started - first.last_valid_command).to_sec()
@@ -67,7 +63,7 @@ class EcuTimeout(unittest.TestCase):
         def standstill():
             with self.lock:
                 return any(abs(s.speed) < 0.01 and s.commands_lost for s in self.ecu[killed_at:])
-        self.assertTrue(self.wait_for(standstill, 30.0), "tractor never came to a standstill")
+        wait_for(standstill, 30.0, "the tractor's standstill", period=0.02)
         with self.lock:
             still = next(s for s in self.ecu[killed_at:] if abs(s.speed) < 0.01 and s.commands_lost)
         stop_time = (still.header.stamp - first.hold_started).to_sec()

@@ -14,7 +14,6 @@ source "$(dirname "$0")/../scripts/lib/systest_env.sh" "${1:-}" config_validatio
 exec /usr/bin/python3 - "$OUT" "$REPO" <<'PY'
 import os
 import queue
-import shutil
 import signal
 import subprocess
 import sys
@@ -23,7 +22,7 @@ import threading
 import time
 import xml.etree.ElementTree as ET
 
-from check_util import stop_processes, wait_master
+from check_util import end_test, wait_master
 from fault_harness import Report, free_port, tool
 
 out_file, repo = sys.argv[1], sys.argv[2]
@@ -43,12 +42,8 @@ def find(pkg, exe):
     return path if path and os.access(path, os.X_OK) else None
 
 
-def finish(code):
-    stop_processes(procs, 10)
-    shutil.rmtree(tmp, ignore_errors=True)
-    report.write()
-    print("config_validation_test: %d cases, %d failed" % (len(report.cases), report.failures()))
-    sys.exit(1 if report.failures() or code else 0)
+def finish():
+    end_test(report, procs, tmp, 10)
 
 
 # ---- 1. the table (gtest) -------------------------------------------------------------------
@@ -73,7 +68,7 @@ navigator = find("tractor_coop_nav", "navigator")
 dump = find("tractor_coop_can", "loopback_can")
 if navigator is None or dump is None:
     case("navigator.build", "navigator or loopback_can not built")
-    finish(1)
+    finish()
 
 port = free_port()  # a private roscore
 env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_HOSTNAME="127.0.0.1",
@@ -82,7 +77,7 @@ procs.append(subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=subp
                               stderr=subprocess.DEVNULL, start_new_session=True))
 if not wait_master(60, procs[-1], env):
     case("navigator.roscore", "roscore did not come up in 60 s")
-    finish(1)
+    finish()
 
 bus = "cfgcheck_%d" % os.getpid()
 listener = subprocess.Popen([dump, "dump", bus], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
@@ -93,7 +88,7 @@ threading.Thread(target=lambda: [lines.put(l) for l in listener.stdout], daemon=
 first = lines.get(timeout=30)
 if not first.startswith("# listening"):
     case("navigator.listener", "loopback_can dump did not start: " + first)
-    finish(1)
+    finish()
 frames = []
 
 
@@ -260,5 +255,5 @@ elif "not resumed" not in text:
 elif "route_fingerprint 1\n" in journal_now or "completed 1" in journal_now:
     failure = "the old record was not replaced by the new job's: %s" % journal_now
 case("navigator.old_or_completed_journal_is_not_resumed", failure)
-finish(0)
+finish()
 PY

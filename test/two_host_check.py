@@ -18,7 +18,7 @@ import subprocess
 import sys
 import time
 
-from check_util import EventLog, Events, run_case, wait_for
+from check_util import EventLog, Events, finish_report, run_case, wait_for
 from fault_harness import Report
 
 
@@ -232,10 +232,7 @@ def check(a):
     ok = ok and case("veth_up_both_resume_after_resume_time", recovery)
     ok = ok and case("lcm_logger_recording_replayed_is_rejected", replay)
     ok and case("rogue_sender_with_wrong_key_is_rejected", rogue)
-    for name, value in sorted(figures.items()):
-        report.measure(name, value, "")
-    report.write()
-    return 0 if report.failures() == 0 and len(report.cases) == 6 else 1
+    return finish_report(report, figures, 6)
 
 
 def main():

@@ -19,7 +19,7 @@ import subprocess
 import sys
 import time
 
-from check_util import EventLog, Events, run_case, wait_for
+from check_util import EventLog, Events, finish_report, run_case, wait_for
 from fault_harness import Report
 
 
@@ -288,10 +288,7 @@ def check(a):
     ok = ok and case("job_completes_on_both", completes)
     ok and case("no_collision_every_swath_once", metrics)
     figures["test_wall_s"] = round(time.monotonic() - t_start, 1)
-    for name, value in sorted(figures.items()):
-        report.measure(name, value, "")
-    report.write()
-    return 0 if report.failures() == 0 and len(report.cases) == 7 else 1
+    return finish_report(report, figures, 7)
 
 
 def main():

@@ -9,8 +9,10 @@ it there from its own path, as the package tests already reach the repository's 
 """
 import json
 import os
+import shutil
 import signal
 import subprocess
+import sys
 import threading
 import time
 
@@ -111,6 +113,15 @@ def run_case(report, name, fn):
     return report.check(name, True, "")
 
 
+def finish_report(report, figures, expected_cases):
+    """Records `figures` ({name: value}) as the suite's measurements and writes the JUnit file;
+    returns the exit status: 0 only when all `expected_cases` ran and passed."""
+    for name, value in sorted(figures.items()):
+        report.measure(name, value, "")
+    report.write()
+    return 0 if report.failures() == 0 and len(report.cases) == expected_cases else 1
+
+
 def wait_master(timeout, proc=None, env=None):
     """Polls (every 0.2 s) until the ROS master of `env` (default: this process's) answers; False
     after `timeout` s or once `proc` (what starts the master) has exited."""
@@ -139,3 +150,16 @@ def stop_processes(procs, timeout):
             except (ProcessLookupError, PermissionError):
                 p.kill()
             p.wait()
+
+
+def end_test(report, procs, tmp, stop_timeout=10.0):
+    """The end of a system test script: stops `procs` (stop_processes), writes the JUnit file,
+    removes `tmp` unless a case failed (then its logs stay and are named); exits 0 / 1."""
+    stop_processes(procs, stop_timeout)
+    report.write()
+    failures = report.failures()
+    print("%s: %d cases, %d failed%s" % (report.suite, len(report.cases), failures,
+                                         " (logs in %s)" % tmp if failures else ""), flush=True)
+    if not failures:
+        shutil.rmtree(tmp, ignore_errors=True)
+    sys.exit(1 if failures else 0)

@@ -18,41 +18,10 @@ from tractor_coop_msgs.msg import CoopCommand, SafetyStatus, SimAck, TractorStat
 REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "..", ".."))
 SCENARIO = os.path.join(REPO, "config", "scenarios", "adjacent_rectangle.yaml")
 WATCHDOG_S = 0.5
-
-
-class Latest:
-    """Keeps the last message of a topic and the time it came."""
-
-    def __init__(self, topic, cls):
-        self.msg = None
-        self.stamp = None
-        self.lock = threading.Lock()
-        rospy.Subscriber(topic, cls, self._cb, queue_size=50)
-
-    def _cb(self, m):
-        with self.lock:
-            self.msg, self.stamp = m, time.monotonic()
-
-    def get(self):
-        with self.lock:
-            return self.msg
-
-
-def binary(pkg, name):
-    """Path of a package's executable (Debian has no rosrun)."""
-    return subprocess.check_output(["catkin_find", "--first-only", "--libexec", pkg, name]).decode().strip()
-
-
-def wait_for(pred, timeout, what):
-    """Polls pred() every 10 ms until it holds; returns the time it took."""
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < timeout:
-        if rospy.is_shutdown():
-            raise AssertionError("ROS shut down while waiting for " + what)
-        if pred():
-            return time.monotonic() - t0
-        time.sleep(0.01)
-    raise AssertionError("timed out after %.1f s waiting for %s" % (timeout, what))
+# The polling helpers shared by the Python checks are in the repository's scripts/lib.
+sys.path.insert(0, os.path.join(REPO, "scripts", "lib"))
+from check_util import Latest, stop_processes, wait_ros as wait_for  # noqa: E402
+from fault_harness import tool  # noqa: E402
 
 
 class ServerTest(unittest.TestCase):
@@ -71,7 +40,7 @@ class ServerTest(unittest.TestCase):
             cls.clock_thread.start()
         cls.tmp = tempfile.mkdtemp(prefix="tcoop_server_")
         cls.key = os.path.join(cls.tmp, "pair.key")
-        subprocess.check_call([binary("tractor_coop_link", "tractor_coop_keygen"), cls.key])
+        subprocess.check_call([tool("tractor_coop_link", "tractor_coop_keygen"), cls.key])
         assert (os.stat(cls.key).st_mode & 0o777) == 0o600
         url = rospy.get_param("~lcm_url")
         common = ["_key_file:=" + cls.key, "_lcm_url:=" + url, "_watchdog_timeout_s:=%.2f" % WATCHDOG_S,
@@ -79,10 +48,10 @@ class ServerTest(unittest.TestCase):
         cls.procs = {}
         # state_timeout longer than the watchdog, so a silent link is caught by the watchdog.
         cls.procs["server"] = subprocess.Popen(
-            [binary("tractor_coop_server", "tractor_coop_server"), "__name:=server", "_scenario_file:=" + SCENARIO,
+            [tool("tractor_coop_server", "tractor_coop_server"), "__name:=server", "_scenario_file:=" + SCENARIO,
              "_state_timeout:=2.0"] + common)
         cls.procs["client"] = subprocess.Popen(
-            [binary("tractor_coop_link", "link_client"), "__name:=link_client", "__ns:=/fake_rt1"] + common)
+            [tool("tractor_coop_link", "link_client"), "__name:=link_client", "__ns:=/fake_rt1"] + common)
         cls.rt2_cmd = Latest("/rt2/coop/command", CoopCommand)
         cls.rt1_cmd = Latest("/fake_rt1/coop/command", CoopCommand)   # what RT1's navigator would get
         cls.rt1_seen = Latest("/rt1/state", TractorState)            # RT1's state as the server got it
@@ -108,10 +77,7 @@ class ServerTest(unittest.TestCase):
         if cls.sim:
             cls.clock_stop.set()
         cls.timer.shutdown()
-        for p in cls.procs.values():
-            if p.poll() is None:
-                p.terminate()
-                p.wait(10)
+        stop_processes(cls.procs.values(), 10)
         shutil.rmtree(cls.tmp, ignore_errors=True)
 
     @classmethod
@@ -170,8 +136,10 @@ class ServerTest(unittest.TestCase):
         p = self.procs["client"]
         p.terminate()
         p.wait(10)
-        elapsed = wait_for(lambda: self.rt2_cmd.get().stop and self.rt2_cmd.get().reason == "link lost", 5.0,
+        t0 = time.monotonic()
+        wait_for(lambda: self.rt2_cmd.get().stop and self.rt2_cmd.get().reason == "link lost", 5.0,
                            "RT2 stopped for link lost")
+        elapsed = time.monotonic() - t0
         rospy.loginfo("server: link lost -> RT2 stop after %.3f s (watchdog %.2f s)", elapsed, WATCHDOG_S)
         # Watchdog timeout plus one server cycle (0.1 s) plus scheduling slack on a loaded 2-core machine.
         self.assertLess(elapsed, WATCHDOG_S + 0.1 + 0.4)

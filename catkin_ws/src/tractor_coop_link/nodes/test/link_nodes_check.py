@@ -6,7 +6,6 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 import unittest
 
@@ -16,41 +15,13 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from std_msgs.msg import String
 from tractor_coop_msgs.msg import CoopCommand, TractorState
 
+# The polling helpers shared by the Python checks are in the repository's scripts/lib.
+REPO = os.path.realpath(os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "..", "..", ".."))
+sys.path.insert(0, os.path.join(REPO, "scripts", "lib"))
+from check_util import Latest, stop_processes, wait_ros as wait_for  # noqa: E402
+from fault_harness import tool  # noqa: E402
+
 WATCHDOG_S = 0.5
-
-
-def binary(pkg, name):
-    """Path of a package's executable (Debian has no rosrun)."""
-    return subprocess.check_output(["catkin_find", "--first-only", "--libexec", pkg, name]).decode().strip()
-
-
-class Latest:
-    """The last message of a topic."""
-
-    def __init__(self, topic, cls):
-        self.msg = None
-        self.lock = threading.Lock()
-        rospy.Subscriber(topic, cls, self._cb, queue_size=50)
-
-    def _cb(self, m):
-        with self.lock:
-            self.msg = m
-
-    def get(self):
-        with self.lock:
-            return self.msg
-
-
-def wait_for(pred, timeout, what):
-    """Polls pred() every 10 ms; returns the seconds it took."""
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < timeout:
-        if rospy.is_shutdown():
-            raise AssertionError("ROS shut down while waiting for " + what)
-        if pred():
-            return time.monotonic() - t0
-        time.sleep(0.01)
-    raise AssertionError("timed out after %.1f s waiting for %s" % (timeout, what))
 
 
 def values(diag):
@@ -63,12 +34,12 @@ class LinkNodesTest(unittest.TestCase):
         rospy.init_node("link_nodes_check")
         cls.tmp = tempfile.mkdtemp(prefix="tcoop_link_nodes_")
         cls.key = os.path.join(cls.tmp, "pair.key")
-        subprocess.check_call([binary("tractor_coop_link", "tractor_coop_keygen"), cls.key])
+        subprocess.check_call([tool("tractor_coop_link", "tractor_coop_keygen"), cls.key])
         link = ["_key_file:=" + cls.key, "_lcm_url:=" + rospy.get_param("~lcm_url"),
                 "_watchdog_timeout_s:=%.2f" % WATCHDOG_S, "_resume_after_s:=0.5", "_diagnostics_period:=0.2"]
         cls.procs = {
-            "client": subprocess.Popen([binary("tractor_coop_link", "link_client"), "__ns:=/rt1"] + link),
-            "relay": subprocess.Popen([binary("tractor_coop_link", "link_relay"), "__ns:=/rt2"] + link),
+            "client": subprocess.Popen([tool("tractor_coop_link", "link_client"), "__ns:=/rt1"] + link),
+            "relay": subprocess.Popen([tool("tractor_coop_link", "link_relay"), "__ns:=/rt2"] + link),
         }
         cls.rt1_cmd = Latest("/rt1/coop/command", CoopCommand)
         cls.rt2_cmd = Latest("/rt2/coop/command", CoopCommand)
@@ -87,10 +58,7 @@ class LinkNodesTest(unittest.TestCase):
     @classmethod
     def tearDownClass(cls):
         cls.timer.shutdown()
-        for p in cls.procs.values():
-            if p.poll() is None:
-                p.terminate()
-                p.wait(10)
+        stop_processes(cls.procs.values(), 10)
         shutil.rmtree(cls.tmp, ignore_errors=True)
 
     @classmethod
@@ -151,8 +119,10 @@ class LinkNodesTest(unittest.TestCase):
         p = self.procs["relay"]
         p.terminate()
         p.wait(10)
-        took = wait_for(lambda: self.rt1_cmd.get().stop and self.rt1_cmd.get().reason == "link lost", 5.0,
+        t0 = time.monotonic()
+        wait_for(lambda: self.rt1_cmd.get().stop and self.rt1_cmd.get().reason == "link lost", 5.0,
                         "RT1 stopped for link lost")
+        took = time.monotonic() - t0
         rospy.loginfo("link nodes: peer gone -> RT1 stop after %.3f s (watchdog %.2f s)", took, WATCHDOG_S)
         self.assertLess(took, WATCHDOG_S + 0.4)  # + scheduling slack on a loaded 2-core machine
         wait_for(lambda: self.rt1_link.get().data == "lost", 2.0, "link_state lost")

@@ -16,7 +16,6 @@ exec /usr/bin/python3 - "$OUT" "$REPO" <<'PY'
 import math
 import os
 import re
-import shutil
 import signal
 import subprocess
 import sys
@@ -24,7 +23,7 @@ import tempfile
 import threading
 import time
 
-from check_util import stop_processes, wait_master
+from check_util import end_test, wait_master
 from fault_harness import Report, free_port, tool
 
 out_file, repo = sys.argv[1], sys.argv[2]
@@ -35,13 +34,7 @@ procs = []
 
 
 def finish():
-    stop_processes(procs, 15)
-    report.write()
-    failures = report.failures()
-    print("navigator_resume_test: %d cases, %d failed (logs in %s)" % (len(report.cases), failures, tmp))
-    if not failures:
-        shutil.rmtree(tmp, ignore_errors=True)
-    sys.exit(1 if failures else 0)
+    end_test(report, procs, tmp, 15)
 
 
 check = report.check

@@ -18,7 +18,7 @@ import subprocess
 import sys
 import time
 
-from check_util import EventLog, Events, finish_report, run_case, wait_for
+from check_util import EventLog, Events, agent_or_check, finish_report, run_case, wait_for
 from fault_harness import Report
 
 
@@ -236,11 +236,7 @@ def check(a):
 
 
 def main():
-    if len(sys.argv) >= 2 and sys.argv[1] == "agent":
-        agent(sys.argv[2], sys.argv[3])
-        return 0
     p = argparse.ArgumentParser()
-    p.add_argument("mode")
     p.add_argument("--out", required=True)
     p.add_argument("--dir", required=True)
     p.add_argument("--ns1", required=True)
@@ -254,7 +250,7 @@ def main():
     p.add_argument("--ip1", required=True)
     p.add_argument("--client", required=True)
     p.add_argument("--keygen", required=True)
-    return check(p.parse_args())
+    return agent_or_check(agent, check, p)
 
 
 if __name__ == "__main__":

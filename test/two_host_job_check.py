@@ -19,7 +19,7 @@ import subprocess
 import sys
 import time
 
-from check_util import EventLog, Events, finish_report, run_case, wait_for
+from check_util import EventLog, Events, agent_or_check, finish_report, run_case, wait_for
 from fault_harness import Report
 
 
@@ -292,15 +292,11 @@ def check(a):
 
 
 def main():
-    if len(sys.argv) >= 2 and sys.argv[1] == "agent":
-        agent(sys.argv[2], sys.argv[3])
-        return 0
     p = argparse.ArgumentParser()
-    p.add_argument("mode")
     for name in ("--out", "--dir", "--ns1", "--ns2", "--veth1", "--veth2", "--job-tool", "--scenario"):
         p.add_argument(name, required=True)
     p.add_argument("--rate", type=float, required=True)
-    return check(p.parse_args())
+    return agent_or_check(agent, check, p)
 
 
 if __name__ == "__main__":

@@ -39,6 +39,13 @@ def wait_ros(pred, timeout, what, period=0.01):
     return wait_for(pred, timeout, what, period, stop=rospy.is_shutdown)
 
 
+def seconds_until(pred, timeout, what, period=0.01):
+    """wait_ros, returning the seconds it took (a reaction time measured by the check)."""
+    t0 = time.monotonic()
+    wait_ros(pred, timeout, what, period)
+    return time.monotonic() - t0
+
+
 class Latest:
     """The last message of a ROS topic (after rospy.init_node)."""
 
@@ -111,6 +118,16 @@ def run_case(report, name, fn):
     except Exception as e:  # noqa: BLE001 - every failure becomes a JUnit failure
         return report.check(name, False, "%s: %s" % (type(e).__name__, e))
     return report.check(name, True, "")
+
+
+def agent_or_check(agent, check, parser):
+    """main() of a two-host checker: `agent SIDE FILE` runs agent(side, file) inside a namespace;
+    anything else is `check --options...`: returns check(parser's options)."""
+    if len(sys.argv) >= 2 and sys.argv[1] == "agent":
+        agent(sys.argv[2], sys.argv[3])
+        return 0
+    parser.add_argument("mode")
+    return check(parser.parse_args())
 
 
 def finish_report(report, figures, expected_cases):

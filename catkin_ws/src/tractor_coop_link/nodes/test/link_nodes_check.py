@@ -6,7 +6,6 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import time
 import unittest
 
 import rospy
@@ -18,7 +17,7 @@ from tractor_coop_msgs.msg import CoopCommand, TractorState
 # The polling helpers shared by the Python checks are in the repository's scripts/lib.
 REPO = os.path.realpath(os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "..", "..", ".."))
 sys.path.insert(0, os.path.join(REPO, "scripts", "lib"))
-from check_util import Latest, stop_processes, wait_ros as wait_for  # noqa: E402
+from check_util import Latest, seconds_until, stop_processes, wait_ros as wait_for  # noqa: E402
 from fault_harness import tool  # noqa: E402
 
 WATCHDOG_S = 0.5
@@ -119,10 +118,8 @@ class LinkNodesTest(unittest.TestCase):
         p = self.procs["relay"]
         p.terminate()
         p.wait(10)
-        t0 = time.monotonic()
-        wait_for(lambda: self.rt1_cmd.get().stop and self.rt1_cmd.get().reason == "link lost", 5.0,
-                        "RT1 stopped for link lost")
-        took = time.monotonic() - t0
+        took = seconds_until(lambda: self.rt1_cmd.get().stop and self.rt1_cmd.get().reason == "link lost", 5.0,
+                             "RT1 stopped for link lost")
         rospy.loginfo("link nodes: peer gone -> RT1 stop after %.3f s (watchdog %.2f s)", took, WATCHDOG_S)
         self.assertLess(took, WATCHDOG_S + 0.4)  # + scheduling slack on a loaded 2-core machine
         wait_for(lambda: self.rt1_link.get().data == "lost", 2.0, "link_state lost")

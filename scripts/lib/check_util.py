@@ -46,6 +46,14 @@ def seconds_until(pred, timeout, what, period=0.01):
     return time.monotonic() - t0
 
 
+def link_lost_stop_after(proc, command, what, timeout=5.0):
+    """Ends `proc` (one end of the radio link) and returns the seconds until `command` (a Latest of
+    a CoopCommand topic) says stop for "link lost": the watchdog's reaction time."""
+    proc.terminate()
+    proc.wait(10)
+    return seconds_until(lambda: command.get().stop and command.get().reason == "link lost", timeout, what)
+
+
 class Latest:
     """The last message of a ROS topic (after rospy.init_node)."""
 

@@ -20,7 +20,7 @@ SCENARIO = os.path.join(REPO, "config", "scenarios", "adjacent_rectangle.yaml")
 WATCHDOG_S = 0.5
 # The polling helpers shared by the Python checks are in the repository's scripts/lib.
 sys.path.insert(0, os.path.join(REPO, "scripts", "lib"))
-from check_util import Latest, seconds_until, stop_processes, wait_ros as wait_for  # noqa: E402
+from check_util import Latest, link_lost_stop_after, stop_processes, wait_ros as wait_for  # noqa: E402
 from fault_harness import tool  # noqa: E402
 
 
@@ -133,11 +133,7 @@ class ServerTest(unittest.TestCase):
         self.place(30.0, 12.0)
         wait_for(lambda: not self.rt2_cmd.get().stop, 5.0, "RT2 released after the zones opened")
         # 5. Silent link: RT1's link client dies; the server stops RT2 with "link lost" within the watchdog time.
-        p = self.procs["client"]
-        p.terminate()
-        p.wait(10)
-        elapsed = seconds_until(lambda: self.rt2_cmd.get().stop and self.rt2_cmd.get().reason == "link lost", 5.0,
-                                "RT2 stopped for link lost")
+        elapsed = link_lost_stop_after(self.procs["client"], self.rt2_cmd, "RT2 stopped for link lost")
         rospy.loginfo("server: link lost -> RT2 stop after %.3f s (watchdog %.2f s)", elapsed, WATCHDOG_S)
         # Watchdog timeout plus one server cycle (0.1 s) plus scheduling slack on a loaded 2-core machine.
         self.assertLess(elapsed, WATCHDOG_S + 0.1 + 0.4)

@@ -17,7 +17,7 @@ from tractor_coop_msgs.msg import CoopCommand, TractorState
 # The polling helpers shared by the Python checks are in the repository's scripts/lib.
 REPO = os.path.realpath(os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "..", "..", ".."))
 sys.path.insert(0, os.path.join(REPO, "scripts", "lib"))
-from check_util import Latest, seconds_until, stop_processes, wait_ros as wait_for  # noqa: E402
+from check_util import Latest, link_lost_stop_after, stop_processes, wait_ros as wait_for  # noqa: E402
 from fault_harness import tool  # noqa: E402
 
 WATCHDOG_S = 0.5
@@ -115,11 +115,7 @@ class LinkNodesTest(unittest.TestCase):
             self.assertIn(k, v)
         rospy.loginfo("link nodes: rtt mean %.3f ms, max %.3f ms", 1e3 * float(v["rtt_mean_s"]), 1e3 * float(v["rtt_max_s"]))
         # The relay dies: RT1's client stops RT1 with "link lost" within the watchdog time.
-        p = self.procs["relay"]
-        p.terminate()
-        p.wait(10)
-        took = seconds_until(lambda: self.rt1_cmd.get().stop and self.rt1_cmd.get().reason == "link lost", 5.0,
-                             "RT1 stopped for link lost")
+        took = link_lost_stop_after(self.procs["relay"], self.rt1_cmd, "RT1 stopped for link lost")
         rospy.loginfo("link nodes: peer gone -> RT1 stop after %.3f s (watchdog %.2f s)", took, WATCHDOG_S)
         self.assertLess(took, WATCHDOG_S + 0.4)  # + scheduling slack on a loaded 2-core machine
         wait_for(lambda: self.rt1_link.get().data == "lost", 2.0, "link_state lost")

@@ -19,7 +19,8 @@ string status                 # short human-readable reason when stopped ("" oth
 # Zone prediction inputs of the cooperation (tractor_coop_core coop/Observation.hpp, filled by
 # observeFollower as in the batch simulator); pass_index, pass_start/end and turn_state are the
 # vehicle's (dead time behind the commands), curvature the one the vehicle steers.
-bool has_prediction           # the three fields below are filled (false: unknown, e.g. older senders)
+bool has_prediction           # the four fields below are filled (false: unknown, e.g. older senders)
 float64 intended_speed        # m/s, signed speed driven unless held; NaN = unknown
 float64 stop_distance         # m, still driven before the plan stops the tractor; +inf = unknown
 float64 rollout_distance      # m, left to the cusp the vehicle still rolls to; +inf = unknown
+float64 rest_distance         # m, still travelled if held from now (commands in flight + braking); +inf = unknown

@@ -235,6 +235,7 @@ int main(int argc, char** argv) {
       msg.intended_speed = ob.intended_speed;
       msg.stop_distance = ob.stop_distance;
       msg.rollout_distance = ob.rollout_distance;
+      msg.rest_distance = ob.rest_distance;
       // Indices and pass geometry of the whole route (the navigator drives its resumed part).
       const std::size_t segment = static_cast<std::size_t>(s.segment_index) + offset;
       const std::size_t vsegment = static_cast<std::size_t>(s.vehicle_segment_index) + offset;

@@ -84,6 +84,7 @@ TractorObservation observeFollower(const RouteFollower& follower, const TractorR
   o.pose = in.estimate;
   o.speed = in.speed;
   o.curvature = in.curvature;
+  o.rest_distance = follower.restDistance();
   if (follower.done()) {
     o.intended_speed = 0.0;
     o.stop_distance = 0.0;

@@ -13,7 +13,7 @@ namespace {
 bool allValid(const TractorObservation& o) {
   return std::isfinite(o.pose.x) && std::isfinite(o.pose.y) && std::isfinite(o.pose.yaw) && std::isfinite(o.speed) &&
          (std::isnan(o.intended_speed) || std::isfinite(o.intended_speed)) && std::isfinite(o.curvature) &&
-         o.stop_distance >= 0.0 && o.rollout_distance >= 0.0 && o.pass_index >= 0 && o.turn_state >= 0 &&
+         o.stop_distance >= 0.0 && o.rollout_distance >= 0.0 && o.rest_distance >= 0.0 && o.pass_index >= 0 && o.turn_state >= 0 &&
          o.turn_state <= 9 && std::isfinite(o.pass_start.x()) && std::isfinite(o.pass_start.y()) &&
          std::isfinite(o.pass_end.x()) && std::isfinite(o.pass_end.y()) && (o.pass_end - o.pass_start).norm() >= 1e-3;
 }
@@ -29,6 +29,7 @@ void TractorObservation::validate(const std::string& name) const {
   if (!std::isnan(intended_speed)) requireFinite(name + ".intended_speed", intended_speed);
   requireFinite(name + ".curvature", curvature);
   if (!(stop_distance >= 0.0)) failInput(name + ".stop_distance", formatValue(stop_distance), "must be >= 0 (or inf)");
+  if (!(rest_distance >= 0.0)) failInput(name + ".rest_distance", formatValue(rest_distance), "must be >= 0 (or inf)");
   if (!(rollout_distance >= 0.0))
     failInput(name + ".rollout_distance", formatValue(rollout_distance), "must be >= 0 (or inf)");
   if (pass_index < 0) failInput(name + ".pass_index", std::to_string(pass_index), "must be >= 0");

@@ -109,6 +109,22 @@ TurningCooperation::TurningCooperation(const CooperationOptions& options, const 
   fp2_.validate("rt2.footprint");
 }
 
+double TurningCooperation::reverseLegZoneDistance(const TractorObservation& rt1, const TractorObservation& rt2,
+                                                  const double (&v1)[2]) const {
+  const ArcExtrapolator ahead1(rt1), ahead2(rt2);
+  const int n1 = v1[1] == v1[0] ? 1 : 2;
+  double d = zoneDistance(options_.model, rt1.pose, fp1_, rt2.pose, fp2_);
+  constexpr int kSamples = 4;  // as the zone prediction
+  for (int i = 1; i <= kSamples; ++i) {
+    const double t = options_.prediction_horizon * i / kSamples;
+    // RT2 rolls on in its direction of motion until it has covered its rest distance.
+    const double s2 = std::min(std::abs(rt2.speed) * t, rt2.rest_distance);
+    const Pose2 p2 = ahead2.at(std::copysign(s2, rt2.speed), 1.0);
+    for (int a = 0; a < n1; ++a) d = std::min(d, zoneDistance(options_.model, ahead1.at(v1[a], t), fp1_, p2, fp2_));
+  }
+  return d;
+}
+
 CooperationOutput TurningCooperation::step(double dt, const TractorObservation& rt1, const TractorObservation& rt2) {
   requirePositive("dt", dt);
   rt1.validate("rt1");
@@ -242,8 +258,12 @@ CooperationOutput TurningCooperation::step(double dt, const TractorObservation& 
     }
 
     // Deadlock avoidance: RT2 already waiting, RT1 reversing to E (T_F 7) and the zones too close:
-    // RT1 abandons the reverse leg and goes on with T_F 8. Once per turn.
-    if (rt1.turn_state == 7 && rt2_was_stopped_ && zone_too_close && skip_issued_for_pass_ != rt1.pass_index) {
+    // RT1 abandons the reverse leg and goes on with T_F 8. Once per turn. "Too close" is judged
+    // against where the held RT2 comes to rest (its rest_distance), not where it would go if let
+    // go: counting its intended speed made RT1 abandon every adjacent reverse leg, although the
+    // whole leg leaves 0.61 m there (docs/cooperation.md). Unknown rest distance: the prediction.
+    if (rt1.turn_state == 7 && rt2_was_stopped_ && skip_issued_for_pass_ != rt1.pass_index &&
+        (std::isfinite(rt2.rest_distance) ? reverseLegZoneDistance(rt1, rt2, v1) < limit : zone_too_close)) {
       out.rt1.skip_turn_step = true;
       st.skip_issued = true;
       skip_issued_for_pass_ = rt1.pass_index;

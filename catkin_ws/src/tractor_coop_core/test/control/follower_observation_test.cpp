@@ -101,6 +101,27 @@ TEST(FollowerObservation, ReportsTheVehicleViewAndThePredictionFields) {
   EXPECT_EQ(o.stop_distance, 0.0);
 }
 
+TEST(FollowerObservation, RestDistanceIsHowFarTheTractorStillRollsWhenHeld) {
+  // Held at full speed on the pass, and again 1.0 s into the hold (commands in flight are stops):
+  // the rest distance said at that moment is the way the plant then covers to standstill.
+  for (const double held_before : {0.0, 1.0}) {
+    SCOPED_TRACE(held_before);
+    const Rt1 t = loadRt1();
+    const TractorRoute route = passTurnPass(40.0, 2.2, 4.0, t.vehicle.work_speed);
+    const std::vector<RoutePassRef> passes = routePassTable(route);
+    ClosedLoopSim sim(route, t.vehicle, t.gnss, t.tracker, 5, 0.05);
+    ASSERT_TRUE(sim.runUntil([&] { return sim.plant.pose().x > 15.0; }, 60.0));
+    sim.follower.stop();
+    for (const double until = sim.time + held_before; sim.time < until - 1e-9;) sim.step();
+    const double rest = observe(sim, route, passes, CooperationCommand{}, t.vehicle.robot_max_speed).rest_distance;
+    const Eigen::Vector2d from = sim.plant.pose().position();
+    ASSERT_TRUE(sim.runUntil([&] { return sim.plant.speed() == 0.0; }, 20.0));
+    const double rolled = (sim.plant.pose().position() - from).norm();
+    EXPECT_GT(rolled, 0.5);  // 1.8 s dead time at 0.83 m/s and braking: a real distance
+    EXPECT_NEAR(rest, rolled, 0.05);
+  }
+}
+
 TEST(FollowerObservation, RejectsAnEmptyPassTableAndANonPositiveSpeedLimit) {
   const Rt1 t = loadRt1();
   const TractorRoute route = passTurnPass(40.0, 2.2, 4.0, t.vehicle.work_speed);

@@ -335,6 +335,26 @@ TEST_P(ByModel, PredictionLetsRT1SkipItsReverseLegBeforeTheGapCloses) {
   EXPECT_TRUE(coop.step(0.1, rt1, rt2).rt1.skip_turn_step);  // and RT1 abandons the reverse leg
 }
 
+TEST_P(ByModel, DeadlockAvoidanceJudgesTheHeldRT2WhereItComesToRest) {
+  // RT1 reversing (T_F 7) with 1.0 m of its leg left towards RT2, which closes in at 0.5 m/s and is
+  // held: 1.5 m of clearance beyond the limit now. Whether RT1 abandons the leg depends on where
+  // RT2 comes to rest, not on where it would go if let go (4 s * 0.5 m/s).
+  const SafetyModel model = GetParam();
+  auto run = [&](double rest_distance) {
+    CooperationOptions o = coopOptions(model);
+    o.prediction_horizon = 4.0;
+    TurningCooperation coop(o, pOnly(), kRT1, kRT2);
+    auto [rt1, rt2] = inLine(model, o.zoneLimit() + 1.5, 0, 7, -0.5, 0, 0.5);
+    rt1.stop_distance = 1.0;
+    rt2.rest_distance = rest_distance;
+    EXPECT_TRUE(coop.step(0.1, rt1, rt2).rt2.stop);  // RT2 held by the prediction
+    return coop.step(0.1, rt1, rt2).rt1.skip_turn_step;
+  };
+  EXPECT_FALSE(run(0.3));  // rests 0.2 m beyond the limit from RT1's leg end: RT1 drives it
+  EXPECT_TRUE(run(0.8));   // would rest 0.3 m inside the limit: RT1 abandons the leg
+  EXPECT_TRUE(run(std::numeric_limits<double>::infinity()));  // unknown: the full prediction
+}
+
 INSTANTIATE_TEST_SUITE_P(Models, ByModel, ::testing::Values(SafetyModel::Rectangle, SafetyModel::Circle),
                          [](const auto& info) { return toString(info.param); });
 

@@ -201,3 +201,24 @@ TEST(VehiclePlant, RejectsBadInputs) {
   EXPECT_THROW(plant.command(std::nan(""), 1.0), InvalidInput);
   EXPECT_THROW(plant.step(-0.1), InvalidInput);
 }
+
+TEST(VehicleParams, StoppingDistanceIsWhatThePlantCoversToStandstill) {
+  // Without dead time, from a steady speed (either sign) with the speed command set to zero.
+  VehicleParams p;
+  p.dead_time = 0.0;
+  for (const double v : {0.2, -0.53, 0.83, 0.97}) {
+    SCOPED_TRACE(v);
+    VehiclePlant plant(p, Pose2{});
+    plant.command(0.0, v);
+    for (int i = 0; i < 400; ++i) plant.step(0.05);
+    ASSERT_NEAR(plant.speed(), v, 1e-6);
+    const double x0 = plant.pose().x;
+    plant.command(0.0, 0.0);
+    for (int i = 0; i < 400 && plant.speed() != 0.0; ++i) plant.step(0.01);
+    // Continuous-time formula against the 0.01 s steps: within 2 cm, never short of the plant.
+    const double rolled = std::abs(plant.pose().x - x0);
+    EXPECT_NEAR(p.stoppingDistance(v), rolled, 0.02);
+    EXPECT_GE(p.stoppingDistance(v), rolled - 1e-3);
+  }
+  EXPECT_EQ(p.stoppingDistance(0.0), 0.0);
+}

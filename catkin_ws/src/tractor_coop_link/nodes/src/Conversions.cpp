@@ -99,6 +99,7 @@ tractor_state_t toLcm(const tractor_coop_msgs::TractorState& msg, bool link_lost
   s.intended_speed = msg.intended_speed;
   s.stop_distance = msg.stop_distance;
   s.rollout_distance = msg.rollout_distance;
+  s.rest_distance = msg.rest_distance;
   s.flags = tractor_state_t::FLAG_AUTONOMOUS;
   if (msg.stopped) s.flags |= tractor_state_t::FLAG_STOPPED;
   if (msg.route_done) s.flags |= tractor_state_t::FLAG_ROUTE_DONE;
@@ -127,6 +128,7 @@ tractor_coop_msgs::TractorState fromLcm(const tractor_state_t& s, const std::str
   m.intended_speed = s.intended_speed;
   m.stop_distance = s.stop_distance;
   m.rollout_distance = s.rollout_distance;
+  m.rest_distance = s.rest_distance;
   m.stopped = (s.flags & tractor_state_t::FLAG_STOPPED) != 0;
   m.route_done = (s.flags & tractor_state_t::FLAG_ROUTE_DONE) != 0;
   if (s.flags & tractor_state_t::FLAG_LINK_LOST) m.status = kLinkLostReason;
@@ -142,6 +144,7 @@ tractor_coop::TractorObservation toObservation(const tractor_coop_msgs::TractorS
     o.intended_speed = m.intended_speed;
     o.stop_distance = m.stop_distance;
     o.rollout_distance = m.rollout_distance;
+    o.rest_distance = m.rest_distance;
   }
   o.pass_index = m.pass_index;
   o.turn_state = static_cast<tractor_coop::TurnState>(m.turn_state);

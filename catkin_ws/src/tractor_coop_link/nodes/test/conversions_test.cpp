@@ -130,6 +130,7 @@ TEST(LinkConversions, PredictionFieldsReachTheObservationOnlyWhenFilled) {
   m.intended_speed = -0.9;
   m.stop_distance = 3.5;
   m.rollout_distance = 0.75;
+  m.rest_distance = 0.6;
   const tractor_state_t wire = tl::toLcm(m, false);
   EXPECT_EQ(wire.flags & tractor_state_t::FLAG_PREDICTION, +tractor_state_t::FLAG_PREDICTION);
   const tractor_coop::TractorObservation o = tl::toObservation(tl::fromLcm(wire, "rt1", "map"));
@@ -137,12 +138,14 @@ TEST(LinkConversions, PredictionFieldsReachTheObservationOnlyWhenFilled) {
   EXPECT_EQ(o.intended_speed, -0.9);
   EXPECT_EQ(o.stop_distance, 3.5);
   EXPECT_EQ(o.rollout_distance, 0.75);
+  EXPECT_EQ(o.rest_distance, 0.6);
   // A sender without the fields (has_prediction false) leaves them unknown, not zero.
   m.has_prediction = false;
   const tractor_coop::TractorObservation u = tl::toObservation(tl::fromLcm(tl::toLcm(m, false), "rt1", "map"));
   EXPECT_TRUE(std::isnan(u.intended_speed));
   EXPECT_TRUE(std::isinf(u.stop_distance));
   EXPECT_TRUE(std::isinf(u.rollout_distance));
+  EXPECT_TRUE(std::isinf(u.rest_distance));
   EXPECT_EQ(u.curvature, 0.0);
 }
 

@@ -60,6 +60,13 @@ class RouteFollower {
   FollowerCommand lastCommand() const { return last_cmd_; }
   Pose2 predictedPose() const { return predicted_; }  ///< the pose the last command was computed for
   const PathProjection& commandedProjection() const { return cmd_tracker_.last(); }
+  /// Distance the tractor still travels if every command from now on is a stop, by the vehicle
+  /// model: what the commands in flight (dead time) still drive, plus braking from the speed they
+  /// leave, m. Exact for the simulated plant; in the field as good as the model.
+  double restDistance() const {
+    return (model_ahead_.pose().position() - model_delayed_.pose().position()).norm() +
+           vehicle_.stoppingDistance(model_ahead_.speed());
+  }
 
   // Vehicle view.
   std::size_t vehicleSegmentIndex() const { return vleg_.segment; }

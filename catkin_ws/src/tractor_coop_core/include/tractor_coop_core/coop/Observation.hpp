@@ -34,6 +34,10 @@ struct TractorObservation {
   /// cusp, m >= 0. Caps the prediction at the observed speed, which otherwise runs on past the cusp
   /// for the whole horizon. +inf = unknown (stop_distance caps both).
   double rollout_distance = std::numeric_limits<double>::infinity();
+  /// Distance the tractor still travels if it is held from now on (its commands in flight over the
+  /// dead time, then braking), m >= 0, in its direction of motion: where a held RT2 comes to rest,
+  /// for the deadlock avoidance. +inf = unknown.
+  double rest_distance = std::numeric_limits<double>::infinity();
   /// Curvature the tractor is steering now, 1/m (+ = left, yaw rate / speed); the zone prediction
   /// follows this arc instead of a straight line (turns are 4 m radius arcs). 0 = straight.
   double curvature = 0.0;

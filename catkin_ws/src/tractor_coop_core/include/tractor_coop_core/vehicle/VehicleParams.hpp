@@ -29,6 +29,15 @@ struct VehicleParams {
   double maxPlantCurvature() const;
   /// Largest curvature plans may use, 1/m (= 1 / min_turn_radius).
   double maxPlanCurvature() const { return 1.0 / min_turn_radius; }
+  /// Distance the speed response covers from `speed` (either sign) to standstill once a zero speed
+  /// takes effect, m: slowing at max_decel down to max_decel * speed_time_constant, where the
+  /// first-order lag becomes the gentler of the two, then the lag's v * T (the plant's own model).
+  double stoppingDistance(double speed) const {
+    const double v = speed < 0.0 ? -speed : speed;
+    const double v_knee = max_decel * speed_time_constant;
+    if (v <= v_knee) return v * speed_time_constant;
+    return (v * v - v_knee * v_knee) / (2.0 * max_decel) + v_knee * speed_time_constant;
+  }
 
   /// Throws InvalidInput naming `name`.<field> and its value when a field is out of range or the
   /// steering limit cannot reach min_turn_radius.

@@ -81,8 +81,8 @@ def resume_and_release(run, resume_pub, prefix="", where=""):
     resume_pub.publish(r)
     t_resume = run.sim_now()
     for rt in run.TRACTORS:
-        ok = run.wait_for(lambda rt=rt: run.states[rt] and not run.states[rt][-1][1].status.startswith("emergency stop"),
-                          30.0)
+        ok = run.wait_for(lambda rt=rt: run.states[rt] and not run.states[rt][-1][1].status.startswith(
+            "emergency stop"), 30.0)
         run.report.check("%s%s_released" % (prefix, rt), ok, "%s still reports the e-stop 30 s after the resume%s" % (
             rt, where))
     return t_resume

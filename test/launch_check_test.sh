@@ -166,7 +166,8 @@ with tempfile.TemporaryDirectory() as tmp:
         errors = [str(e)]
     wanted = ["no_such_navigator", "no_such_scenario.yaml"]
     miss = [w for w in wanted if not any(w in e for e in errors)]
-    case("checker_rejects_broken_launch", None if not miss else "checker did not report %s (errors: %s)" % (miss, errors))
+    case("checker_rejects_broken_launch",
+         None if not miss else "checker did not report %s (errors: %s)" % (miss, errors))
 
 report.write()
 print("launch_check_test: %d cases, %d failed" % (len(report.cases), report.failures()))

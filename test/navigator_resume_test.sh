@@ -66,7 +66,7 @@ with open(launch, "w") as f:
     f.write('<launch>\n  <group ns="rt1">\n'
             '    <node name="ecu_stub" pkg="tractor_coop_can" type="ecu_stub" required="true" output="screen">\n' +
             params(driver="loopback", bus=bus, tractor_config=repo + "/config/tractors/rt1.yaml", seed=3,
-                   start_x=float(start["start_x"]), start_y=float(start["start_y"]), start_yaw=float(start["start_yaw"])) +
+                   **{k: float(start[k]) for k in ("start_x", "start_y", "start_yaw")}) +
             '    </node>\n'
             '    <node name="navigator" pkg="tractor_coop_nav" type="navigator" respawn="true" respawn_delay="1.0" '
             'output="screen">\n' +

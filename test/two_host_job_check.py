@@ -109,7 +109,8 @@ def check(a):
     def up():
         wait_for(lambda: link_state("rt1") == "healthy" and link_state("rt2") == "healthy", 90.0,
                  lambda: "both links healthy (RT1 %s, RT2 %s)" % (link_state("rt1"), link_state("rt2")), period=0.05)
-        wait_for(lambda: all(sample(s) and sample(s)["have_state"] for s in ev), 30.0, "samples from both hosts", period=0.05)
+        wait_for(lambda: all(sample(s) and sample(s)["have_state"] for s in ev), 30.0, "samples from both hosts",
+                 period=0.05)
         figures["hosts_up_after_s"] = time.monotonic() - t_start
 
     def turning():
@@ -119,7 +120,8 @@ def check(a):
         wait_for(both_turning, 90.0, "both tractors in the headland turn (T_F > 0)", period=0.05)
         # Cut while both move if that comes within 3 s (both turn and move together in this job).
         try:
-            wait_for(lambda: both_turning() and all(abs(sample(s)["v"]) > 0.05 for s in ev), 3.0, "both moving", period=0.05)
+            wait_for(lambda: both_turning() and all(abs(sample(s)["v"]) > 0.05 for s in ev), 3.0, "both moving",
+                     period=0.05)
         except AssertionError:
             pass
         for s in ev:

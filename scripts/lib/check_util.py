@@ -21,15 +21,17 @@ def wait_for(pred, timeout, what, period=0.02, stop=None):
     """Polls pred() every `period` s until it returns something truthy and returns that. Raises
     AssertionError naming `what` (a text, or a callable giving it when the wait ends, so it can say
     how things stood then) after `timeout` s, or as soon as stop() is true (rospy.is_shutdown)."""
+    def text():
+        return what() if callable(what) else what
     t0 = time.monotonic()
     while True:
         if stop is not None and stop():
-            raise AssertionError("shut down while waiting for %s" % (what() if callable(what) else what))
+            raise AssertionError("shut down while waiting for %s" % text())
         r = pred()
         if r:
             return r
         if time.monotonic() - t0 >= timeout:
-            raise AssertionError("timed out after %.1f s waiting for %s" % (timeout, what() if callable(what) else what))
+            raise AssertionError("timed out after %.1f s waiting for %s" % (timeout, text()))
         time.sleep(period)  # polling interval
 
 

@@ -17,8 +17,8 @@ export PYTHONPATH="$REPO/scripts/lib${PYTHONPATH:+:$PYTHONPATH}"
 # (fault_harness.Report), the message on stderr, exit 1.
 SYSTEST_NAME=${2:-system_test}
 systest_setup_failed() {
-  /usr/bin/python3 -c 'import sys; from fault_harness import Report; r = Report(sys.argv[1], sys.argv[2]); r.check("setup", False, sys.argv[3]); r.write()' \
-    "$SYSTEST_NAME" "$OUT" "$1" > /dev/null
+  /usr/bin/python3 -c 'import sys; from fault_harness import Report
+r = Report(sys.argv[1], sys.argv[2]); r.check("setup", False, sys.argv[3]); r.write()' "$SYSTEST_NAME" "$OUT" "$1" > /dev/null
   echo "$SYSTEST_NAME: $1" >&2
   exit 1
 }

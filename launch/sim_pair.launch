@@ -50,7 +50,10 @@
     <param name="silence_timeout" value="5"/>
     <!-- Read by the launch-prefix only: the last registration of each participant before its timer. -->
     <rosparam param="startup_markers">["pub /rt1/ground_truth/pose /rt1/ecu_stub", "sub /rt1/coop/command /rt1/navigator", "pub /rt2/ground_truth/pose /rt2/ecu_stub", "sub /rt2/coop/command /rt2/navigator", "sub /rt2/state /rt2/tractor_coop_server", "pub /metrics_recorder/progress /metrics_recorder"]</rosparam>
-    <rosparam param="participants">[/rt1/ecu_stub, /rt1/navigator, /rt2/ecu_stub, /rt2/navigator, /rt2/tractor_coop_server, /metrics_recorder]</rosparam>
+    <!-- gnss_receiver: each receiver chain too (gnss_sim, gnss_input acknowledge per GNSS epoch, after
+         publishing it, so a navigator's next cycle has the pose of the epoch before it; docs/faults.md).
+         They need no startup marker: they react to latched messages, not to a timer. -->
+    <rosparam param="participants" subst_value="true">$(eval '[/rt1/ecu_stub, /rt1/navigator, /rt2/ecu_stub, /rt2/navigator, /rt2/tractor_coop_server, /metrics_recorder' + (', /rt1/gnss_sim, /rt1/gnss_input, /rt2/gnss_sim, /rt2/gnss_input' if gnss_receiver else '') + ']')</rosparam>
   </node>
 
   <include file="$(dirname)/include/sim_tractor.launch">

@@ -51,10 +51,10 @@ def lag(v):
     return plant_stop_lag(v, TAU, MAX_DECEL, STANDSTILL)
 
 report = Report("gnss_fault_test", out_file)
-# Rate 5: gnss_sim and gnss_input are not lock-step participants, so their two hops deliver in wall
-# time; at the unlimited rate (13-15x here) a 40 ms scheduling hiccup of the loaded machine is 0.6 s
-# of sim time, beyond the IMU and pose timeouts (a spurious hold). At 5x it is 0.2 s.
-run = PairRun(report, repo, "gnssfault", launch_args={"gnss_receiver": "true"}, rate=5)
+# Free-running (rate 0): gnss_sim and gnss_input are lock-step participants, each acknowledging an
+# epoch after publishing it, so a scheduling hiccup of the loaded machine holds the clock instead of
+# aging the pose (it ran at rate 5 before, and still once saw a spurious "no fix for 0.5 s" beside a build).
+run = PairRun(report, repo, "gnssfault", launch_args={"gnss_receiver": "true"})
 
 
 def body(run):

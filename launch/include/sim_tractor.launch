@@ -7,7 +7,8 @@
        participants of the sim clock (see docs/main_job.md).
        gnss_receiver:=true routes the pose as in the field: the ECU's measured pose -> gnss_sim
        (NavSatFix + Imu around the datum, with fault inputs) -> gnss_input -> the navigator's
-       gnss/pose (not lock-stepped: the two hops deliver in wall time; off for the main job).
+       gnss/pose; both are then lock-step participants too (the including file lists them), each
+       acknowledging a GNSS epoch after publishing it (off for the main job).
        navigator_respawn:=true lets roslaunch restart a killed navigator (then it is not required),
        which resumes from journal_file when one is given (fault tests, docs/faults.md). -->
   <arg name="id"/>                <!-- rt1 | rt2 -->

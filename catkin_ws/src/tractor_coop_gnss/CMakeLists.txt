@@ -55,6 +55,14 @@ if(CATKIN_ENABLE_TESTING)
   # The node with a played receiver and IMU (pose, degradation, recovery, diagnostics).
   find_package(rostest REQUIRED)
   add_rostest(test/gnss_input.test DEPENDENCIES gnss_input)
+  # gnss_sim and gnss_input as lock-step participants of the real sim clock (the chain's ordering);
+  # the checker plays the ECU in C++ (one poll thread, as the navigator sees the topics).
+  find_package(tractor_coop_msgs REQUIRED)
+  add_rostest_gtest(gnss_lockstep_check test/gnss_lockstep.test test/gnss_lockstep_check.cpp)
+  target_include_directories(gnss_lockstep_check SYSTEM PRIVATE ${tractor_coop_msgs_INCLUDE_DIRS})
+  target_link_libraries(gnss_lockstep_check ${PROJECT_NAME} ${catkin_LIBRARIES})
+  add_dependencies(gnss_lockstep_check gnss_input gnss_sim ${catkin_EXPORTED_TARGETS})
+  target_compile_options(gnss_lockstep_check PRIVATE -Wall -Wextra -Werror)
 
   # The repo's table-driven bad-configuration test (test/config_validation_test.cpp): a plain gtest
   # executable, not a catkin test; test/config_validation_test.sh runs it together with the

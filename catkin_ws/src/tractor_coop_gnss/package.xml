@@ -22,4 +22,6 @@
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>diagnostic_msgs</test_depend>
+  <test_depend>tractor_coop_msgs</test_depend>
+  <test_depend>tractor_coop_sim</test_depend>
 </package>

@@ -6,6 +6,7 @@
 #include <ros/ros.h>
 #include <tractor_coop_msgs/EcuStatus.h>
 
+#include <cmath>
 #include <memory>
 
 #include "tractor_coop_can/CandumpLogger.hpp"
@@ -80,6 +81,14 @@ NodeOptions readOptions(const ros::NodeHandle& pnh) {
   }
   o.cycle_period = tractor_coop::requireInRange(pnh.resolveName("cycle_period"),
                                                 optionalParam<double>(pnh, "cycle_period", 0.01), 0.001, 0.1);
+  // GNSS epochs fall on ECU cycles, so they come exactly every gnss.period like a receiver's: the
+  // simulated receiver chain acknowledges the lock step per epoch (next one due at stamp + period).
+  const double cycles_per_epoch = o.gnss.period / o.cycle_period;
+  if (std::abs(cycles_per_epoch - std::round(cycles_per_epoch)) > 1e-6) {
+    tractor_coop::failInput(pnh.resolveName("cycle_period"), tractor_coop::formatValue(o.cycle_period),
+                            "must divide the tractor's gnss.period " + tractor_coop::formatValue(o.gnss.period) +
+                                " s into whole cycles");
+  }
   o.ecu.ecu_address = readAddress(pnh, "ecu_address", can::kTractorEcuAddress);
   o.ecu.navigator_address = readAddress(pnh, "navigator_address", can::kNavigatorAddress);
   o.ecu.command_timeout = tractor_coop::requirePositive(pnh.resolveName("command_timeout"),
@@ -112,7 +121,9 @@ class EcuStubNode {
       logger_ = std::make_unique<can::CandumpLogger>(o.candump_log, iface);
       ecu_->setFrameTap([this](const can_frame& f) { logger_->log(f); });
     }
-    gnss_pub_ = nh.advertise<geometry_msgs::PoseStamped>("gnss/pose", 10);
+    // Latched: a simulated receiver (gnss_sim, a lock-step participant that acknowledges per pose)
+    // that connects after the first epoch still gets it, or the clock would wait for it at start.
+    gnss_pub_ = nh.advertise<geometry_msgs::PoseStamped>("gnss/pose", 10, true);
     truth_pub_ = nh.advertise<geometry_msgs::PoseStamped>("ground_truth/pose", 10);
     status_pub_ = nh.advertise<tractor_coop_msgs::EcuStatus>("ecu/status", 10);
     timer_ = nh.createTimer(ros::Duration(o.cycle_period), &EcuStubNode::cycle, this);
@@ -123,13 +134,19 @@ class EcuStubNode {
 
  private:
   void cycle(const ros::TimerEvent& event) {
-    const double dt = last_.isZero() ? options_.cycle_period : (event.current_expected - last_).toSec();
-    last_ = event.current_expected;
-    if (dt > 0.0) ecu_->step(dt);
+    // Not current_expected: a timer created before the first /clock fires once with a stale time.
+    const ros::Time now = tractor_coop_ros::cycleTime(event, options_.cycle_period);
+    if (!last_.isZero() && now <= last_) {  // that stale event's regular successor: nothing elapsed
+      ack_.done(last_);
+      return;
+    }
+    const double dt = last_.isZero() ? options_.cycle_period : (now - last_).toSec();
+    last_ = now;
+    ecu_->step(dt);
     // ROS time of the cycle that took the last valid command (frames are taken at cycle start).
     if (ecu_->lastValidCommandTime() != last_command_plant_) {
       last_command_plant_ = ecu_->lastValidCommandTime();
-      last_command_ros_ = event.current_expected;
+      last_command_ros_ = now;
     }
     if (ecu_->counters().totalRejected() != rejected_) {
       rejected_ = ecu_->counters().totalRejected();
@@ -138,21 +155,24 @@ class EcuStubNode {
     }
     if (ecu_->commandsLost() && !was_lost_ && had_commands_) ROS_WARN("ecu_stub: navigator commands lost: stopping");
     had_commands_ = had_commands_ || !ecu_->commandsLost();
-    if (ecu_->holding() && hold_started_.isZero()) hold_started_ = event.current_expected;
+    if (ecu_->holding() && hold_started_.isZero()) hold_started_ = now;
     if (!ecu_->holding()) hold_started_ = ros::Time(0);
     was_lost_ = ecu_->commandsLost();
     estopCycle();
     if (ecu_->statusCyclesSent() != status_cycles_) {
       status_cycles_ = ecu_->statusCyclesSent();
-      publishStatus(event.current_expected);
+      publishStatus(now);
     }
-    if (plant_.time() >= next_gnss_) {
-      publish(gnss_pub_, sensor_.measure(plant_.pose()).pose, event.current_expected);
-      publish(truth_pub_, plant_.pose(), event.current_expected);
-      while (next_gnss_ <= plant_.time()) next_gnss_ += options_.gnss.period;
+    // Epochs on ROS time in whole nanoseconds: exactly every gnss.period (the plant clock, a sum of
+    // doubles, slipped an epoch by a cycle now and then, which a lock-stepped receiver would wait for).
+    if (next_gnss_.isZero() || now >= next_gnss_) {
+      publish(gnss_pub_, sensor_.measure(plant_.pose()).pose, now);
+      publish(truth_pub_, plant_.pose(), now);
+      if (next_gnss_.isZero()) next_gnss_ = now;
+      while (next_gnss_ <= now) next_gnss_ += ros::Duration(options_.gnss.period);
     }
     if (logger_) logger_->flush();
-    ack_.done(event.current_expected);
+    ack_.done(now);
   }
 
   // The ECU's view of its command link, once per CAN status cycle. Plant time maps to ROS time
@@ -230,7 +250,7 @@ class EcuStubNode {
   ros::Time hold_started_;
   double last_command_plant_ = -1.0;
   ros::Time last_command_ros_;  // 0 = never  // first ECU cycle of the current hold (0 = not holding)
-  double next_gnss_ = 0.0;
+  ros::Time next_gnss_;  // ROS time of the next GNSS epoch (0 = the first cycle is one)
   std::uint64_t rejected_ = 0;
   std::uint64_t status_cycles_ = 0;
   bool was_lost_ = true;

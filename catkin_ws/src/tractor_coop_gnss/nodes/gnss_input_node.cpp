@@ -1,7 +1,9 @@
 // gnss_input: the tractor's RTK-GNSS receiver and IMU as the navigator's pose input. NavSatFix +
 // Imu -> gnss/pose (base_link in the map frame, GnssPoseConverter); a degraded fix publishes no
 // pose (the navigator holds the tractor after its pose_timeout), gnss/degraded = true and
-// gnss/degraded_reason says why; diagnostics on /diagnostics. Parameters and topics: docs/deployment.md.
+// gnss/degraded_reason says why; diagnostics on /diagnostics. Under the sim clock (simulation with
+// gnss_sim) a lock-step participant: it acknowledges an epoch once it has taken both its fix and its
+// IMU reading, so the navigator's next cycle has that epoch's pose. Parameters and topics: docs/deployment.md.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <ros/ros.h>
@@ -10,12 +12,15 @@
 #include <std_msgs/Bool.h>
 #include <std_msgs/String.h>
 
+#include <algorithm>
 #include <mutex>
 
 #include "tractor_coop_core/common/Validate.hpp"
 #include "tractor_coop_core/common/YamlRead.hpp"
+#include "tractor_coop_core/vehicle/GnssImu.hpp"
 #include "tractor_coop_gnss/GnssPoseConverter.hpp"
 #include "tractor_coop_ros/Params.hpp"
+#include "tractor_coop_ros/SimAcknowledger.hpp"
 
 namespace {
 
@@ -41,8 +46,11 @@ int main(int argc, char** argv) {
   return tractor_coop_ros::runNode(argc, argv, "gnss_input", [](ros::NodeHandle& nh, ros::NodeHandle& pnh) {
     const std::string datum_file = requireParam<std::string>(pnh, "datum_file");
     const std::string tractor_file = requireParam<std::string>(pnh, "tractor_config");
-    const auto options = tractor_coop_gnss::GnssInputOptions::fromYaml(tractor_coop::YamlReader::fromFile(datum_file),
-                                                                        tractor_coop::YamlReader::fromFile(tractor_file));
+    const tractor_coop::YamlReader tractor = tractor_coop::YamlReader::fromFile(tractor_file);
+    const auto options =
+        tractor_coop_gnss::GnssInputOptions::fromYaml(tractor_coop::YamlReader::fromFile(datum_file), tractor);
+    // Sim only (the field reads nothing more): the receiver epoch, after which the next fix is due.
+    const double epoch = ros::Time::isSimTime() ? tractor_coop::GnssParams::fromYaml(tractor).period : 0.0;
     const std::string map_frame = optionalParam<std::string>(pnh, "map_frame", "map");
     const double fix_timeout = optionalParam<double>(pnh, "fix_timeout", 0.5);
     tractor_coop::requireInRange(pnh.resolveName("fix_timeout"), fix_timeout, 0.05, 10.0);
@@ -58,6 +66,13 @@ int main(int argc, char** argv) {
     std::uint64_t fixes = 0;
 
     ros::Publisher pose_pub = nh.advertise<geometry_msgs::PoseStamped>("gnss/pose", 10);
+    // Does nothing in the field (no /use_sim_time). An epoch is done when its fix and its IMU reading
+    // are both taken (they come on two topics, in either order).
+    tractor_coop_ros::SimAcknowledger ack(nh, epoch);
+    ros::Time fix_stamp, imu_stamp;  // of the last fix and IMU reading taken
+    const auto epochDone = [&] {
+      if (!fix_stamp.isZero() && !imu_stamp.isZero()) ack.done(std::min(fix_stamp, imu_stamp));
+    };
     ros::Publisher degraded_pub = nh.advertise<std_msgs::Bool>("gnss/degraded", 1, true);
     ros::Publisher reason_pub = nh.advertise<std_msgs::String>("gnss/degraded_reason", 1, true);
     std::string reason_published;
@@ -103,22 +118,29 @@ int main(int argc, char** argv) {
 
     ros::Subscriber imu_sub = nh.subscribe<sensor_msgs::Imu>("imu/data", 50, [&](const sensor_msgs::Imu::ConstPtr& m) {
       std::lock_guard<std::mutex> lock(mutex);
-      if (m->orientation_covariance[0] < 0.0) return;  // REP 145: -1 = this IMU gives no orientation
-      tractor_coop_gnss::ImuSample s;
-      s.stamp = m->header.stamp.toSec();
-      s.orientation = Eigen::Quaterniond(m->orientation.w, m->orientation.x, m->orientation.y, m->orientation.z);
-      converter.onImu(s);
+      imu_stamp = std::max(imu_stamp, m->header.stamp);
+      if (m->orientation_covariance[0] >= 0.0) {  // REP 145: -1 = this IMU gives no orientation
+        tractor_coop_gnss::ImuSample s;
+        s.stamp = m->header.stamp.toSec();
+        s.orientation = Eigen::Quaterniond(m->orientation.w, m->orientation.x, m->orientation.y, m->orientation.z);
+        converter.onImu(s);
+      }
+      epochDone();
     });
     ros::Subscriber fix_sub =
         nh.subscribe<sensor_msgs::NavSatFix>("gnss/fix", 10, [&](const sensor_msgs::NavSatFix::ConstPtr& m) {
           std::lock_guard<std::mutex> lock(mutex);
+          fix_stamp = std::max(fix_stamp, m->header.stamp);
           last = converter.onFix(toSample(*m));
           have_fix = true;
           ++fixes;
           last_fix_time = ros::Time::now();
           if (last_fix_time.isZero()) last_fix_time = m->header.stamp;  // sim time not received yet
           publishDegraded(last.degraded, last.reason);
-          if (last.degraded) return;
+          if (last.degraded) {
+            epochDone();
+            return;
+          }
           geometry_msgs::PoseStamped p;
           p.header.stamp = m->header.stamp;
           p.header.frame_id = map_frame;
@@ -130,6 +152,7 @@ int main(int argc, char** argv) {
           p.pose.orientation.z = last.orientation.z();
           p.pose.orientation.w = last.orientation.w();
           pose_pub.publish(p);
+          epochDone();  // after publishing: the navigator has the pose before the clock passes the epoch
         });
     // A receiver that falls silent is degraded too (the navigator's own pose timeout stops it anyway).
     // On ROS time, so a paused sim clock is not a silent receiver.

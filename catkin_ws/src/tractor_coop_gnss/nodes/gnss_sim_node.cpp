@@ -4,7 +4,9 @@
 // sensor_msgs/Imu (simulateReceiver, the inverse of GnssPoseConverter), so gnss_input and the
 // navigator run on the field's data path. Fault inputs (for the fault tests): ~fix_status (the
 // NavSatStatus reported, 2 = RTK fixed) and ~position_offset (a jump of the antenna position, map
-// frame, m). Parameters and topics: docs/deployment.md.
+// frame, m). A lock-step participant of the sim clock: it acknowledges each epoch once its fix and
+// IMU reading are published, so the clock never runs ahead of the receiver chain (docs/faults.md).
+// Parameters and topics: docs/deployment.md.
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Vector3.h>
 #include <ros/ros.h>
@@ -16,9 +18,11 @@
 
 #include "tractor_coop_core/common/Validate.hpp"
 #include "tractor_coop_core/common/YamlRead.hpp"
+#include "tractor_coop_core/vehicle/GnssImu.hpp"
 #include "tractor_coop_gnss/SimulatedReceiver.hpp"
 #include "tractor_coop_ros/Conversions.hpp"
 #include "tractor_coop_ros/Params.hpp"
+#include "tractor_coop_ros/SimAcknowledger.hpp"
 
 namespace {
 
@@ -28,6 +32,7 @@ using tractor_coop_ros::requireParam;
 /// What the node is configured with, validated before anything is published.
 struct SimOptions {
   tractor_coop_gnss::GnssInputOptions gnss;
+  double epoch = 0.1;            ///< s, the tractor's gnss.period: the ECU publishes a pose every epoch
   double horizontal_std = 0.02;  ///< m, covariance reported with an RTK fix
   double float_std = 0.3;        ///< m, reported when the status is below RTK (a float / plain fix)
   std::string frame_id = "gnss";
@@ -40,8 +45,9 @@ int main(int argc, char** argv) {
     SimOptions o;
     const std::string datum_file = requireParam<std::string>(pnh, "datum_file");
     const std::string tractor_file = requireParam<std::string>(pnh, "tractor_config");
-    o.gnss = tractor_coop_gnss::GnssInputOptions::fromYaml(tractor_coop::YamlReader::fromFile(datum_file),
-                                                          tractor_coop::YamlReader::fromFile(tractor_file));
+    const tractor_coop::YamlReader tractor = tractor_coop::YamlReader::fromFile(tractor_file);
+    o.gnss = tractor_coop_gnss::GnssInputOptions::fromYaml(tractor_coop::YamlReader::fromFile(datum_file), tractor);
+    o.epoch = tractor_coop::GnssParams::fromYaml(tractor).period;
     o.horizontal_std = optionalParam<double>(pnh, "horizontal_std", o.horizontal_std);
     tractor_coop::requireInRange(pnh.resolveName("horizontal_std"), o.horizontal_std, 0.001, 10.0);
     o.float_std = optionalParam<double>(pnh, "float_std", o.float_std);
@@ -52,8 +58,13 @@ int main(int argc, char** argv) {
     std::mutex mutex;  // the fault: set by the fault subscribers, read by the pose callback
     tractor_coop_gnss::ReceiverFault fault;
 
-    ros::Publisher fix_pub = nh.advertise<sensor_msgs::NavSatFix>("gnss/fix", 10);
-    ros::Publisher imu_pub = nh.advertise<sensor_msgs::Imu>("imu/data", 10);
+    // Latched, like the ECU's pose: gnss_input acknowledges per epoch too, so it must get the first
+    // one even when it connects late, or the clock would wait for it at start.
+    ros::Publisher fix_pub = nh.advertise<sensor_msgs::NavSatFix>("gnss/fix", 10, true);
+    ros::Publisher imu_pub = nh.advertise<sensor_msgs::Imu>("imu/data", 10, true);
+    // Under the sim clock: "epoch t done, the next pose is due at t + epoch". Off in the field.
+    tractor_coop_ros::SimAcknowledger ack(nh, o.epoch);
+    ros::Time last_stamp;  // of the last pose converted
     ros::Subscriber status_sub = pnh.subscribe<std_msgs::Int8>("fix_status", 1, [&](const std_msgs::Int8::ConstPtr& m) {
       if (m->data < -1 || m->data > 2) {
         ROS_ERROR("gnss_sim: ~fix_status %d ignored: must be -1..2 (sensor_msgs/NavSatStatus)", m->data);
@@ -76,6 +87,16 @@ int main(int argc, char** argv) {
         });
     ros::Subscriber pose_sub = nh.subscribe<geometry_msgs::PoseStamped>(
         "gnss/measured_pose", 10, [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
+          if (!last_stamp.isZero() && m->header.stamp <= last_stamp) {  // e.g. the latched one again
+            ack.done(last_stamp);
+            return;
+          }
+          if (!last_stamp.isZero() && (m->header.stamp - last_stamp).toSec() > o.epoch + 1e-6) {
+            ROS_WARN_THROTTLE(10.0, "gnss_sim: poses %.3f s apart, gnss.period of ~tractor_config is %.3f s: under "
+                              "the sim clock each epoch not delivered holds the clock", (m->header.stamp - last_stamp).toSec(),
+                              o.epoch);
+          }
+          last_stamp = m->header.stamp;
           tractor_coop_gnss::ReceiverFault f;
           {
             std::lock_guard<std::mutex> lock(mutex);
@@ -110,6 +131,7 @@ int main(int argc, char** argv) {
           fix.position_covariance[8] = 4.0 * r.fix.variance_east;  // vertical: about twice the horizontal std
           fix.position_covariance_type = sensor_msgs::NavSatFix::COVARIANCE_TYPE_DIAGONAL_KNOWN;
           fix_pub.publish(fix);
+          ack.done(m->header.stamp);  // after publishing: gnss_input gets the epoch before the clock passes it
         });
     ROS_INFO("gnss_sim: datum %.8f, %.8f, map x axis %.2f deg from east, antenna [%.2f %.2f %.2f] m",
              o.gnss.datum_latitude_deg, o.gnss.datum_longitude_deg, o.gnss.map_yaw * 180.0 / M_PI,

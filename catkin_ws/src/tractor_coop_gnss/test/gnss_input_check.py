@@ -10,6 +10,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import Imu, NavSatFix, NavSatStatus
 from std_msgs.msg import Bool
+from tractor_coop_msgs.msg import SimAck
 
 # config/field/datum.yaml
 LAT, LON, ALT = 43.0735100, 141.3383200, 42.5
@@ -22,6 +23,8 @@ class GnssInputCheck(unittest.TestCase):
         rospy.Subscriber("gnss/pose", PoseStamped, lambda m: self._add(self.poses, m))
         rospy.Subscriber("gnss/degraded", Bool, lambda m: self._add(self.degraded, m.data))
         rospy.Subscriber("/diagnostics", DiagnosticArray, lambda m: self._add(self.diag, m))
+        self.acks = []  # field operation (no sim clock): gnss_input must not acknowledge anything
+        rospy.Subscriber("/sim/ack", SimAck, lambda m: self._add(self.acks, m))
         self.fix_pub = rospy.Publisher("gnss/fix", NavSatFix, queue_size=10)
         self.imu_pub = rospy.Publisher("imu/data", Imu, queue_size=10)
         self.map_yaw = math.radians(rospy.get_param("~map_yaw_deg"))
@@ -100,6 +103,8 @@ class GnssInputCheck(unittest.TestCase):
 
         self.assertTrue(self._wait(lambda: any(s.name.endswith("GNSS") for a in self.diag for s in a.status)),
                         "no GNSS status on /diagnostics")
+        with self.lock:
+            self.assertEqual(self.acks, [], "gnss_input acknowledged on /sim/ack without a sim clock")
 
 
 if __name__ == "__main__":

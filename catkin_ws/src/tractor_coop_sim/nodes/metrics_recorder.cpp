@@ -235,7 +235,9 @@ int main(int argc, char** argv) {
     };
 
     ros::Timer timer = nh.createTimer(ros::Duration(o.sample_period), [&](const ros::TimerEvent& ev) {
-      const ros::Time now = ev.current_expected;
+      // Not current_expected: the timer is created before the first /clock, and its first event
+      // carries a stale expected time (it would pend, or admit the server at, a time long past).
+      const ros::Time now = tractor_coop_ros::cycleTime(ev, o.sample_period);
       if (finished || !failure.empty()) return;
       if (!gate_open) {  // acknowledged by the wall timer below once the link is up
         pending = now;
@@ -271,7 +273,7 @@ int main(int argc, char** argv) {
         x.skipped_turn_steps = t.skips;
       }
       s.coop_step = coop_step;
-      // Timer events come at strictly increasing sim times; a repeated one would be an error.
+      // A repeated sim time (the successor of a stale first event) adds no second sample.
       if (!any_sample || s.t > recorder.lastTime()) {
         recorder.add(s);
         any_sample = true;

@@ -26,6 +26,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 add_library(${PROJECT_NAME}
   src/CanFrame.cpp
   src/CandumpLogger.cpp
+  src/DescriptorCanDriver.cpp
   src/EcuStub.cpp
   src/FrameDecoder.cpp
   src/FrameListener.cpp

@@ -22,8 +22,6 @@ namespace {
 
 std::atomic<unsigned> g_member_counter{0};
 
-std::string errnoText(int err) { return std::string(std::strerror(err)) + " (errno " + std::to_string(err) + ")"; }
-
 bool validBusName(const std::string& name) {
   if (name.empty() || name.size() > 64 || name[0] == '.') return false;
   for (char c : name) {
@@ -59,9 +57,9 @@ bool fillAddress(sockaddr_un& addr, const std::string& path) {
 }  // namespace
 
 LoopbackCanDriver::LoopbackCanDriver(std::string bus_name, LoopbackOptions options)
-    : bus_(std::move(bus_name)), options_(std::move(options)), filters_(acceptAllFilters()) {
-  if (!validBusName(bus_)) {
-    failInput("loopback CAN bus name", "'" + bus_ + "'", "must be 1..64 characters of [A-Za-z0-9_.-], not starting with '.'");
+    : DescriptorCanDriver(std::move(bus_name)), options_(std::move(options)) {
+  if (!validBusName(name_)) {
+    failInput("loopback CAN bus name", "'" + name_ + "'", "must be 1..64 characters of [A-Za-z0-9_.-], not starting with '.'");
   }
   if (options_.directory.empty() || options_.directory[0] != '/') {
     failInput("loopback CAN bus directory", "'" + options_.directory + "'", "must be an absolute path");
@@ -73,17 +71,17 @@ LoopbackCanDriver::LoopbackCanDriver(std::string bus_name, LoopbackOptions optio
 
 LoopbackCanDriver::~LoopbackCanDriver() { shutdown(); }
 
-std::string LoopbackCanDriver::busDirectory() const { return options_.directory + "/" + bus_; }
+std::string LoopbackCanDriver::busDirectory() const { return options_.directory + "/" + name_; }
 
 void LoopbackCanDriver::open() {
   if (state_ == DriverState::kOpen) return;
   shutdown();
   const std::string dir = busDirectory();
-  makeDirectories(dir, bus_);
+  makeDirectories(dir, name_);
   fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd_ < 0) {
     state_ = DriverState::kError;
-    throw CanDriverError("loopback CAN bus '" + bus_ + "': socket(AF_UNIX, SOCK_DGRAM) failed: " + errnoText(errno));
+    throw CanDriverError("loopback CAN bus '" + name_ + "': socket(AF_UNIX, SOCK_DGRAM) failed: " + errnoText(errno));
   }
   timeval tv{};
   tv.tv_sec = options_.send_timeout_ms / 1000;
@@ -96,7 +94,7 @@ void LoopbackCanDriver::open() {
     if (!fillAddress(addr, own_path_)) {
       shutdown();
       state_ = DriverState::kError;
-      throw CanDriverError("loopback CAN bus '" + bus_ + "': socket path '" + own_path_ + "' longer than " +
+      throw CanDriverError("loopback CAN bus '" + name_ + "': socket path '" + own_path_ + "' longer than " +
                            std::to_string(sizeof(addr.sun_path) - 1) + " bytes; choose a shorter directory");
     }
     ::unlink(own_path_.c_str());  // a file left by an earlier process with the same pid
@@ -105,16 +103,16 @@ void LoopbackCanDriver::open() {
       own_path_.clear();
       shutdown();
       state_ = DriverState::kError;
-      throw CanDriverError("loopback CAN bus '" + bus_ + "': cannot join in '" + dir + "': bind: " + errnoText(err));
+      throw CanDriverError("loopback CAN bus '" + name_ + "': cannot join in '" + dir + "': bind: " + errnoText(err));
     }
   }
   state_ = DriverState::kOpen;
 }
 
 void LoopbackCanDriver::send(const can_frame& frame) {
-  requireSendable("frame for loopback CAN bus '" + bus_ + "'", frame);
+  requireSendable("frame for loopback CAN bus '" + name_ + "'", frame);
   if (state_ != DriverState::kOpen) {
-    throw CanDriverError("loopback CAN bus '" + bus_ + "': send while " + driverStateName(state_));
+    throw CanDriverError("loopback CAN bus '" + name_ + "': send while " + driverStateName(state_));
   }
   can_frame wire{};  // zero padding so every member sees identical bytes
   wire.can_id = frame.can_id;
@@ -125,7 +123,7 @@ void LoopbackCanDriver::send(const can_frame& frame) {
   DIR* d = ::opendir(dir.c_str());
   if (!d) {
     state_ = DriverState::kError;
-    throw CanDriverError("loopback CAN bus '" + bus_ + "': cannot list members in '" + dir + "': " + errnoText(errno));
+    throw CanDriverError("loopback CAN bus '" + name_ + "': cannot list members in '" + dir + "': " + errnoText(errno));
   }
   while (dirent* e = ::readdir(d)) {
     const std::string name = e->d_name;
@@ -159,20 +157,17 @@ void LoopbackCanDriver::send(const can_frame& frame) {
 
 bool LoopbackCanDriver::receive(can_frame& frame, std::chrono::milliseconds timeout) {
   if (state_ != DriverState::kOpen) {
-    throw CanDriverError("loopback CAN bus '" + bus_ + "': receive while " + driverStateName(state_));
+    throw CanDriverError("loopback CAN bus '" + name_ + "': receive while " + driverStateName(state_));
   }
   if (!options_.listen) {
-    throw CanDriverError("loopback CAN bus '" + bus_ + "': receive on a send-only member (listen = false)");
+    throw CanDriverError("loopback CAN bus '" + name_ + "': receive on a send-only member (listen = false)");
   }
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-    pollfd pfd{fd_, POLLIN, 0};
-    const int ready = ::poll(&pfd, 1, left.count() > 0 ? static_cast<int>(left.count()) : 0);
-    if (ready < 0 && errno == EINTR) continue;
+    const int ready = waitReadable(deadline);
     if (ready < 0) {
       state_ = DriverState::kError;
-      throw CanDriverError("loopback CAN bus '" + bus_ + "': poll failed: " + errnoText(errno));
+      throw CanDriverError("loopback CAN bus '" + name_ + "': poll failed: " + errnoText(errno));
     }
     if (ready == 0) return false;
     can_frame f{};
@@ -180,7 +175,7 @@ bool LoopbackCanDriver::receive(can_frame& frame, std::chrono::milliseconds time
     if (n < 0) {
       if (errno == EAGAIN || errno == EINTR) continue;
       state_ = DriverState::kError;
-      throw CanDriverError("loopback CAN bus '" + bus_ + "': recv failed: " + errnoText(errno));
+      throw CanDriverError("loopback CAN bus '" + name_ + "': recv failed: " + errnoText(errno));
     }
     if (n != static_cast<ssize_t>(sizeof(f)) || !frameSendProblem(f).empty()) {
       ++malformed_;
@@ -195,13 +190,11 @@ bool LoopbackCanDriver::receive(can_frame& frame, std::chrono::milliseconds time
 void LoopbackCanDriver::setFilters(const std::vector<can_filter>& filters) { filters_ = filters; }
 
 void LoopbackCanDriver::shutdown() {
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
+  closeDescriptor();
   if (!own_path_.empty()) ::unlink(own_path_.c_str());
   own_path_.clear();
   own_name_.clear();
   congested_.clear();
-  state_ = DriverState::kClosed;
 }
 
 }  // namespace can

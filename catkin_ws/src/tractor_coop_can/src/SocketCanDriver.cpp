@@ -26,18 +26,14 @@ const char* driverStateName(DriverState state) {
   return "unknown";
 }
 
-namespace {
-std::string errnoText(int err) { return std::string(std::strerror(err)) + " (errno " + std::to_string(err) + ")"; }
-}  // namespace
-
 SocketCanDriver::SocketCanDriver(std::string interface_name)
-    : interface_(std::move(interface_name)), filters_(acceptAllFilters()) {
+    : DescriptorCanDriver(std::move(interface_name)) {
   // A name longer than IFNAMSIZ - 1 cannot exist, but that is reported by open() like any missing
   // interface (after the more basic check that the kernel has SocketCAN at all).
-  if (interface_.empty()) failInput("SocketCAN interface", "''", "must not be empty");
-  for (char c : interface_) {
+  if (name_.empty()) failInput("SocketCAN interface", "''", "must not be empty");
+  for (char c : name_) {
     if (c == '/' || c == ':' || c <= ' ' || c > '~') {
-      failInput("SocketCAN interface", "'" + interface_ + "'", "not a valid network interface name");
+      failInput("SocketCAN interface", "'" + name_ + "'", "not a valid network interface name");
     }
   }
 }
@@ -47,7 +43,7 @@ SocketCanDriver::~SocketCanDriver() { shutdown(); }
 void SocketCanDriver::open() {
   if (state_ == DriverState::kOpen) return;
   shutdown();
-  const std::string where = "SocketCAN interface '" + interface_ + "': ";
+  const std::string where = "SocketCAN interface '" + name_ + "': ";
   fd_ = ::socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC, CAN_RAW);
   if (fd_ < 0) {
     const int err = errno;
@@ -59,20 +55,20 @@ void SocketCanDriver::open() {
     state_ = DriverState::kError;
     throw CanDriverError(where + "socket(PF_CAN, SOCK_RAW, CAN_RAW) failed: " + errnoText(err) + hint);
   }
-  if (interface_.size() >= IFNAMSIZ) {
+  if (name_.size() >= IFNAMSIZ) {
     shutdown();
     state_ = DriverState::kError;
     throw CanDriverError(where + "no such interface (network interface names have at most " +
                          std::to_string(IFNAMSIZ - 1) + " characters)");
   }
   ifreq ifr{};
-  std::strncpy(ifr.ifr_name, interface_.c_str(), IFNAMSIZ - 1);
+  std::strncpy(ifr.ifr_name, name_.c_str(), IFNAMSIZ - 1);
   if (::ioctl(fd_, SIOCGIFINDEX, &ifr) < 0) {
     const int err = errno;
     shutdown();
     state_ = DriverState::kError;
     throw CanDriverError(where + "no such interface (ioctl SIOCGIFINDEX: " + errnoText(err) +
-                         "); create it, e.g. 'ip link add dev " + interface_ + " type vcan'");
+                         "); create it, e.g. 'ip link add dev " + name_ + " type vcan'");
   }
   // Error frames let state() report bus-off and controller problems.
   can_err_mask_t err_mask = CAN_ERR_BUSOFF | CAN_ERR_CRTL | CAN_ERR_RESTARTED;
@@ -94,7 +90,7 @@ void SocketCanDriver::applyFilters() {
   if (fd_ < 0) return;
   const socklen_t size = static_cast<socklen_t>(filters_.size() * sizeof(can_filter));
   if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, filters_.empty() ? nullptr : filters_.data(), size) < 0) {
-    throw CanDriverError("SocketCAN interface '" + interface_ + "': setsockopt(CAN_RAW_FILTER) failed: " + errnoText(errno));
+    throw CanDriverError("SocketCAN interface '" + name_ + "': setsockopt(CAN_RAW_FILTER) failed: " + errnoText(errno));
   }
 }
 
@@ -104,46 +100,43 @@ void SocketCanDriver::setFilters(const std::vector<can_filter>& filters) {
 }
 
 void SocketCanDriver::send(const can_frame& frame) {
-  requireSendable("frame for SocketCAN interface '" + interface_ + "'", frame);
+  requireSendable("frame for SocketCAN interface '" + name_ + "'", frame);
   if (state_ != DriverState::kOpen) {
-    throw CanDriverError("SocketCAN interface '" + interface_ + "': send while " + driverStateName(state_));
+    throw CanDriverError("SocketCAN interface '" + name_ + "': send while " + driverStateName(state_));
   }
   // The kernel queue is short (txqueuelen); wait briefly for room rather than failing at once.
   pollfd pfd{fd_, POLLOUT, 0};
   if (::poll(&pfd, 1, 100) <= 0) {
-    throw CanDriverError("SocketCAN interface '" + interface_ + "': transmit queue full for 100 ms");
+    throw CanDriverError("SocketCAN interface '" + name_ + "': transmit queue full for 100 ms");
   }
   const ssize_t n = ::write(fd_, &frame, sizeof(frame));
   if (n != static_cast<ssize_t>(sizeof(frame))) {
     const int err = errno;
     if (err == ENETDOWN) state_ = DriverState::kError;
-    throw CanDriverError("SocketCAN interface '" + interface_ + "': write failed: " + errnoText(err));
+    throw CanDriverError("SocketCAN interface '" + name_ + "': write failed: " + errnoText(err));
   }
 }
 
 bool SocketCanDriver::receive(can_frame& frame, std::chrono::milliseconds timeout) {
   if (state_ != DriverState::kOpen) {
-    throw CanDriverError("SocketCAN interface '" + interface_ + "': receive while " + driverStateName(state_));
+    throw CanDriverError("SocketCAN interface '" + name_ + "': receive while " + driverStateName(state_));
   }
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-    pollfd pfd{fd_, POLLIN, 0};
-    const int ready = ::poll(&pfd, 1, left.count() > 0 ? static_cast<int>(left.count()) : 0);
-    if (ready < 0 && errno == EINTR) continue;
-    if (ready < 0) throw CanDriverError("SocketCAN interface '" + interface_ + "': poll failed: " + errnoText(errno));
+    const int ready = waitReadable(deadline);
+    if (ready < 0) throw CanDriverError("SocketCAN interface '" + name_ + "': poll failed: " + errnoText(errno));
     if (ready == 0) return false;
     can_frame f{};
     const ssize_t n = ::read(fd_, &f, sizeof(f));
     if (n != static_cast<ssize_t>(sizeof(f))) {
       state_ = DriverState::kError;
-      throw CanDriverError("SocketCAN interface '" + interface_ + "': read failed: " + errnoText(errno));
+      throw CanDriverError("SocketCAN interface '" + name_ + "': read failed: " + errnoText(errno));
     }
     if (f.can_id & CAN_ERR_FLAG) {
       if (f.can_id & CAN_ERR_BUSOFF) state_ = DriverState::kError;
       if (f.can_id & CAN_ERR_RESTARTED) state_ = DriverState::kOpen;
       if (state_ != DriverState::kOpen) {
-        throw CanDriverError("SocketCAN interface '" + interface_ + "': bus-off");
+        throw CanDriverError("SocketCAN interface '" + name_ + "': bus-off");
       }
       continue;  // error frames are not handed to the application
     }
@@ -152,11 +145,7 @@ bool SocketCanDriver::receive(can_frame& frame, std::chrono::milliseconds timeou
   }
 }
 
-void SocketCanDriver::shutdown() {
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
-  state_ = DriverState::kClosed;
-}
+void SocketCanDriver::shutdown() { closeDescriptor(); }
 
 }  // namespace can
 }  // namespace tractor_coop

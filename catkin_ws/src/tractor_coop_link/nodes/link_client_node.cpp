@@ -13,6 +13,7 @@
 #include "tractor_coop_link/EstopRelay.hpp"
 #include "tractor_coop_link_ros/Conversions.hpp"
 #include "tractor_coop_link_ros/LinkEndpoint.hpp"
+#include "tractor_coop_link_ros/LinkNodeOptions.hpp"
 #include "tractor_coop_msgs/EmergencyStop.h"
 #include "tractor_coop_msgs/EmergencyStopResume.h"
 #include "tractor_coop_msgs/EmergencyStopState.h"
@@ -26,14 +27,10 @@ using tractor_coop_link_ros::kLinkLostReason;
 
 int main(int argc, char** argv) {
   return tractor_coop_ros::runNode(argc, argv, "link_client", [](ros::NodeHandle& nh, ros::NodeHandle& pnh) {
-    const auto options = tractor_coop_link_ros::readLinkEndpointOptions(pnh, "rt1", "rt2");
-    const std::string self = options.config.options.self_id;
-    const std::string peer = options.config.options.peer_id;
-    const std::string frame = tractor_coop_ros::optionalParam<std::string>(pnh, "map_frame", "map");
-    const double hold_period = tractor_coop_ros::optionalParam<double>(pnh, "hold_period", 0.1);
-    tractor_coop::requireInRange(pnh.resolveName("hold_period"), hold_period, 0.01, 1.0);
-
-    tractor_coop_link_ros::LinkEndpoint endpoint(options, nh);
+    const auto options = tractor_coop_link_ros::readLinkNodeOptions(pnh, "rt1", "rt2");
+    const std::string self = options.self();
+    const std::string peer = options.peer();
+    tractor_coop_link_ros::LinkEndpoint endpoint(options.endpoint, nh);
     ros::Publisher command_pub = nh.advertise<tractor_coop_msgs::CoopCommand>("coop/command", 10);
     ros::Publisher peer_state_pub = nh.advertise<tractor_coop_msgs::TractorState>("peer/state", 10);
 
@@ -88,7 +85,7 @@ int main(int argc, char** argv) {
       server_command->skip_turn_step = false;  // a skip is acted on once; never repeat it from the hold
     });
     endpoint.onState([&](const tractor_coop_lcm::tractor_state_t& s) {
-      peer_state_pub.publish(tractor_coop_link_ros::fromLcm(s, peer, frame));
+      peer_state_pub.publish(tractor_coop_link_ros::fromLcm(s, peer, options.map_frame));
     });
     endpoint.onStopChange([&](bool stop, const std::string& state) {
       std::lock_guard<std::mutex> lock(mutex);
@@ -120,15 +117,15 @@ int main(int argc, char** argv) {
           estop_relay.local(m->engaged, m->resumes, ros::WallTime::now().toSec());
         });
     // Keeps the stop in force while held (a navigator that starts late still gets it).
-    ros::WallTimer hold_timer = nh.createWallTimer(ros::WallDuration(hold_period), [&](const ros::WallTimerEvent&) {
+    ros::WallTimer hold_timer = nh.createWallTimer(ros::WallDuration(options.hold_period), [&](const ros::WallTimerEvent&) {
       std::lock_guard<std::mutex> lock(mutex);
       if (link_stop || !server_command) publishEffective();
     });
 
     endpoint.start();
     ROS_INFO("link_client %s <-> %s on %s, watchdog %.2f s, resume after %.2f s", self.c_str(), peer.c_str(),
-             options.config.lcm_url.c_str(), options.config.options.watchdog.timeout_s,
-             options.config.options.watchdog.resume_after_s);
+             options.endpoint.config.lcm_url.c_str(), options.endpoint.config.options.watchdog.timeout_s,
+             options.endpoint.config.options.watchdog.resume_after_s);
     ros::spin();
     endpoint.stop();
   });

@@ -9,18 +9,15 @@
 
 #include "tractor_coop_link_ros/Conversions.hpp"
 #include "tractor_coop_link_ros/LinkEndpoint.hpp"
+#include "tractor_coop_link_ros/LinkNodeOptions.hpp"
 #include "tractor_coop_ros/Params.hpp"
 
 int main(int argc, char** argv) {
   return tractor_coop_ros::runNode(argc, argv, "link_relay", [](ros::NodeHandle& nh, ros::NodeHandle& pnh) {
-    const auto options = tractor_coop_link_ros::readLinkEndpointOptions(pnh, "rt2", "rt1");
-    const std::string self = options.config.options.self_id;
-    const std::string peer = options.config.options.peer_id;
-    const std::string frame = tractor_coop_ros::optionalParam<std::string>(pnh, "map_frame", "map");
-    const double hold_period = tractor_coop_ros::optionalParam<double>(pnh, "hold_period", 0.1);
-    tractor_coop::requireInRange(pnh.resolveName("hold_period"), hold_period, 0.01, 1.0);
-
-    tractor_coop_link_ros::LinkEndpoint endpoint(options, nh);
+    const auto options = tractor_coop_link_ros::readLinkNodeOptions(pnh, "rt2", "rt1");
+    const std::string self = options.self();
+    const std::string peer = options.peer();
+    tractor_coop_link_ros::LinkEndpoint endpoint(options.endpoint, nh);
     ros::Publisher peer_state_pub = nh.advertise<tractor_coop_msgs::TractorState>(peer + "/state", 10);
     ros::Publisher own_command_pub = nh.advertise<tractor_coop_msgs::CoopCommand>("coop/command", 10);
     std::mutex mutex;  // link_stop and RT2's command publications (link thread and hold timer)
@@ -33,7 +30,7 @@ int main(int argc, char** argv) {
       own_command_pub.publish(tractor_coop_link_ros::toMessage(c, self, ros::Time::now()));
     };
     endpoint.onState([&](const tractor_coop_lcm::tractor_state_t& s) {
-      peer_state_pub.publish(tractor_coop_link_ros::fromLcm(s, peer, frame));
+      peer_state_pub.publish(tractor_coop_link_ros::fromLcm(s, peer, options.map_frame));
     });
     endpoint.onStopChange([&](bool stop, const std::string& state) {
       std::lock_guard<std::mutex> lock(mutex);
@@ -53,13 +50,13 @@ int main(int argc, char** argv) {
         "state", 10, [&](const tractor_coop_msgs::TractorState::ConstPtr& m) {
           endpoint.sendState(tractor_coop_link_ros::toLcm(*m, endpoint.stopRequired()));
         });
-    ros::WallTimer hold_timer = nh.createWallTimer(ros::WallDuration(hold_period), [&](const ros::WallTimerEvent&) {
+    ros::WallTimer hold_timer = nh.createWallTimer(ros::WallDuration(options.hold_period), [&](const ros::WallTimerEvent&) {
       std::lock_guard<std::mutex> lock(mutex);  // never a stale stop after the release
       if (link_stop) commandOwn(true);
     });
 
     endpoint.start();
-    ROS_INFO("link_relay %s <-> %s on %s", self.c_str(), peer.c_str(), options.config.lcm_url.c_str());
+    ROS_INFO("link_relay %s <-> %s on %s", self.c_str(), peer.c_str(), options.endpoint.config.lcm_url.c_str());
     ros::spin();
     endpoint.stop();
   });

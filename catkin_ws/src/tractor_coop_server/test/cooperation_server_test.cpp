@@ -53,6 +53,14 @@ TractorObservation onFirstPass(const std::string& id, double along, double speed
   return o;
 }
 
+// The server held both tractors instead of cooperating, and its hold_reason starts with `reason`.
+void expectBothHeld(const ServerCycle& c, const std::string& reason) {
+  EXPECT_FALSE(c.cooperated);
+  EXPECT_TRUE(c.rt1.stop);
+  EXPECT_TRUE(c.rt2.stop);
+  EXPECT_EQ(c.hold_reason.rfind(reason, 0), 0u) << c.hold_reason;
+}
+
 TEST(PassTable, GivesEachPassIndexTheRoutesPassEndPoints) {
   const tractor_coop::TractorRoute& r = job().plan.route("rt1");
   const tractor_coop_server::PassTable table(r);
@@ -124,11 +132,7 @@ TEST(CooperationServer, StaleStateHoldsBothAndNamesTheTractor) {
   s.observeRt1(onFirstPass("rt1", 20.0), 1.0);
   s.observeRt2(onFirstPass("rt2", 8.0), 1.5);
   EXPECT_TRUE(s.cycle(1.5, true).cooperated);  // 0.5 s old: still fresh
-  const ServerCycle c = s.cycle(1.6, true);
-  EXPECT_FALSE(c.cooperated);
-  EXPECT_TRUE(c.rt1.stop);
-  EXPECT_TRUE(c.rt2.stop);
-  EXPECT_EQ(c.hold_reason.rfind("rt1 state 0.60 s old", 0), 0u) << c.hold_reason;
+  expectBothHeld(s.cycle(1.6, true), "rt1 state 0.60 s old");
 }
 
 TEST(CooperationServer, StopsRt2WhenZonesAreCloserThanTheLimit) {
@@ -181,11 +185,7 @@ TEST(CooperationServer, InvalidObservationHoldsBothInsteadOfThrowing) {
   bad.pose.x = std::nan("");
   s.observeRt1(bad, 1.0);
   s.observeRt2(onFirstPass("rt2", 8.0), 1.0);
-  const ServerCycle c = s.cycle(1.0, true);
-  EXPECT_FALSE(c.cooperated);
-  EXPECT_TRUE(c.rt1.stop);
-  EXPECT_TRUE(c.rt2.stop);
-  EXPECT_EQ(c.hold_reason.rfind("invalid state: ", 0), 0u) << c.hold_reason;
+  expectBothHeld(s.cycle(1.0, true), "invalid state: ");
 }
 
 TEST(ServerOptions, RejectsBadPeriodAndTimeoutNamingThem) {

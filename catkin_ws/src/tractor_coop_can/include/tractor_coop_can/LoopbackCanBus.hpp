@@ -2,11 +2,10 @@
 
 #include <cstdint>
 #include <set>
-#include <atomic>
 #include <string>
 #include <vector>
 
-#include "tractor_coop_can/CanDriver.hpp"
+#include "tractor_coop_can/DescriptorCanDriver.hpp"
 
 namespace tractor_coop {
 namespace can {
@@ -31,21 +30,17 @@ struct LoopbackOptions {
 /// it, so the directory listing is the member list; a send writes the frame to every other
 /// socket file there and removes files nobody is bound to any more (crashed members). No root,
 /// no network configuration, any number of buses at once (one directory each).
-class LoopbackCanDriver : public CanDriver {
+class LoopbackCanDriver : public DescriptorCanDriver {
  public:
   /// `bus_name`: 1..64 characters of [A-Za-z0-9_.-], not starting with '.'; else InvalidInput.
   explicit LoopbackCanDriver(std::string bus_name, LoopbackOptions options = {});
   ~LoopbackCanDriver() override;
-  LoopbackCanDriver(const LoopbackCanDriver&) = delete;
-  LoopbackCanDriver& operator=(const LoopbackCanDriver&) = delete;
 
   void open() override;
   void send(const can_frame& frame) override;
   bool receive(can_frame& frame, std::chrono::milliseconds timeout) override;
   void setFilters(const std::vector<can_filter>& filters) override;
-  DriverState state() const override { return state_; }
   void shutdown() override;
-  std::string name() const override { return bus_; }
 
   /// The bus directory (<directory>/<bus name>).
   std::string busDirectory() const;
@@ -55,14 +50,10 @@ class LoopbackCanDriver : public CanDriver {
   std::uint64_t malformedDatagrams() const { return malformed_; }
 
  private:
-  std::string bus_;
   LoopbackOptions options_;
   std::string own_name_;  ///< socket file name in the bus directory ("" when not listening)
   std::string own_path_;
   std::set<std::string> congested_;  ///< members whose queue was full at the last send
-  int fd_ = -1;
-  std::atomic<DriverState> state_{DriverState::kClosed};  // read from any thread
-  std::vector<can_filter> filters_;
   std::uint64_t dropped_ = 0;
   std::uint64_t malformed_ = 0;
 };

@@ -11,16 +11,6 @@ namespace tractor_coop {
 namespace {
 constexpr double kDegToRad = M_PI / 180.0;
 constexpr double kDegenerate2 = 1e-12;  // squared length below which a piece has no direction, m^2
-
-// Wraps to [-pi, pi) an angle already within a few turns of it (sums and differences of wrapped
-// angles): two compares instead of wrapAngle's fmod on the per-step path.
-inline double wrapNear(double a) {
-  if (!(std::abs(a) < 20.0)) return wrapAngle(a);  // far off (or not finite): the general version
-  while (a >= M_PI) a -= 2.0 * M_PI;
-  while (a < -M_PI) a += 2.0 * M_PI;
-  return a;
-}
-double dirSign(Direction d) { return d == Direction::Forward ? 1.0 : -1.0; }
 }  // namespace
 
 void TrackerParams::validate(const std::string& name) const {
@@ -166,7 +156,7 @@ const PathProjection& PathTracker::project(const Pose2& pose, double speed) {
   if (first_ == last_ || degenerate(i)) {
     // No direction from the geometry: use the point's own heading and direction.
     const auto& b = pts[std::min(i + 1, last_)];
-    const double sgn = dirSign(b.direction);
+    const double sgn = directionSign(b.direction);
     const Eigen::Vector2d body(std::cos(b.yaw), std::sin(b.yaw));
     const Eigen::Vector2d rel = p - Eigen::Vector2d(b.x, b.y);
     const double along = sgn * rel.dot(body);
@@ -187,7 +177,7 @@ const PathProjection& PathTracker::project(const Pose2& pose, double speed) {
     const double ds = b.s > a.s ? b.s - a.s : len;
     r.s = a.s + t * ds;
     // Body x axis along the path: the travel tangent, flipped on reverse pieces.
-    const double sgn = dirSign(b.direction);
+    const double sgn = directionSign(b.direction);
     const double bx = sgn * dx / len, by = sgn * dy / len;
     const double ex = p.x() - (a.x + t * dx), ey = p.y() - (a.y + t * dy);
     r.lateral_error = -ex * by + ey * bx;
@@ -216,7 +206,7 @@ double PathTracker::steer(double travel_sign) const {
 
 double PathTracker::steer(const Pose2& pose) {
   project(pose);
-  return steer(dirSign(proj_.direction));
+  return steer(directionSign(proj_.direction));
 }
 
 }  // namespace tractor_coop

@@ -13,16 +13,6 @@ constexpr double kTimeEps = 1e-9;
 constexpr double kMovingSpeed = 0.05;  // m/s: below this the travel direction comes from the plan
 constexpr double kStoppedSpeed = 1e-3;  // m/s: the vehicle model counts as standing still
 
-// Wraps to [-pi, pi) an angle already within a few turns of it (sums and differences of wrapped
-// angles): two compares instead of wrapAngle's fmod on the per-step path.
-inline double wrapNear(double a) {
-  if (!(std::abs(a) < 20.0)) return wrapAngle(a);  // far off (or not finite): the general version
-  while (a >= M_PI) a -= 2.0 * M_PI;
-  while (a < -M_PI) a += 2.0 * M_PI;
-  return a;
-}
-double dirSign(Direction d) { return d == Direction::Forward ? 1.0 : -1.0; }
-
 VehicleParams withoutDeadTime(VehicleParams p) {
   p.dead_time = 0.0;
   return p;
@@ -235,7 +225,7 @@ FollowerCommand RouteFollower::update(const Pose2& estimate, double dt) {
   }
 
   // Steering: the direction of actual travel decides the sign of the law (it matters after a skip).
-  const double travel = speed_now > kMovingSpeed ? (v_ahead > 0.0 ? 1.0 : -1.0) : dirSign(leg_.direction);
+  const double travel = speed_now > kMovingSpeed ? (v_ahead > 0.0 ? 1.0 : -1.0) : directionSign(leg_.direction);
   const double kmax = vehicle_.maxPlantCurvature();
   const double kappa = std::clamp(cmd_tracker_.steer(travel), -kmax, kmax);
 
@@ -260,7 +250,7 @@ FollowerCommand RouteFollower::update(const Pose2& estimate, double dt) {
   }
   if (stopped_ || finished_) v = 0.0;
 
-  last_cmd_ = {kappa, v * dirSign(leg_.direction)};
+  last_cmd_ = {kappa, v * directionSign(leg_.direction)};
   model_delayed_.command(last_cmd_.curvature, last_cmd_.speed);
   model_ahead_.command(last_cmd_.curvature, last_cmd_.speed);
   done_ = finished_ && ev_count_ == 0 && std::abs(model_delayed_.speed()) < kStoppedSpeed;

@@ -12,6 +12,7 @@
 #include "tractor_coop_core/coop/TurningCooperation.hpp"
 #include "tractor_coop_core/planning/CoveragePlanner.hpp"
 #include "tractor_coop_core/safety/SafetyModel.hpp"
+#include "tractor_coop_core/sim/TractorSums.hpp"
 #include "tractor_coop_core/vehicle/GnssImu.hpp"
 #include "tractor_coop_core/vehicle/VehiclePlant.hpp"
 
@@ -20,24 +21,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Extends the last segment straight on by `length` m (the park-out leg, see SimOptions::park_out).
-TractorRoute withParkOut(TractorRoute route, double length) {
-  if (length <= 0.0 || route.segments.empty() || route.segments.back().points.size() < 2) return route;
-  std::vector<TrajectoryPoint>& pts = route.segments.back().points;
-  const TrajectoryPoint last = pts.back();
-  const int n = static_cast<int>(std::ceil(length / 0.5));
-  for (int i = 1; i <= n; ++i) {
-    TrajectoryPoint p = last;
-    const double ds = length * i / n;
-    p.x = last.x + ds * std::cos(last.yaw);
-    p.y = last.y + ds * std::sin(last.yaw);
-    p.s = last.s + ds;
-    p.curvature = 0.0;
-    pts.push_back(p);
-  }
-  return route;
-}
 
 // One simulated tractor: plant, sensor, follower and the running figures.
 struct SimTractor {
@@ -68,14 +51,11 @@ struct SimTractor {
   // Running figures.
   bool done = false;
   bool held = false;
-  double lat_sq_pass = 0.0, lat_sq_turn = 0.0;
-  long lat_n_pass = 0, lat_n_turn = 0;
+  TractorSums sums;  // lateral error and turn times
   std::size_t vehicle_segment = 0;
   double pass_max_abs_lat = 0.0;
   bool turning = false;          // commanded T_F != 0
   double turn_started = 0.0, turn_held = 0.0;
-  double turn_time_sum = 0.0, turn_held_sum = 0.0;
-  int turns_done = 0;
 
   // The cooperation's view of this tractor: the one way shared with the ROS navigator.
   TractorObservation observe() const {
@@ -134,14 +114,8 @@ RunResult runScenario(const ScenarioOptions& sc) {
   m.swath_coverage.assign(sc.field.swaths().size(), 0);
 
   std::vector<std::unique_ptr<SimTractor>> tractors;
-  double park_out = 0.0;
-  if (formation) {
-    park_out = sc.sim.park_out >= 0.0 ? sc.sim.park_out
-                                      : sc.rt1.footprint.l_rear + sc.rt2.footprint.l_front + sc.cooperation.zoneLimit() +
-                                            sc.cooperation.zone_hysteresis + 0.5;
-  }
-  tractors.push_back(
-      std::make_unique<SimTractor>(sc.rt1, plan.route("rt1"), plan.start_poses.at(0), sc.sim.seed, park_out));
+  tractors.push_back(std::make_unique<SimTractor>(sc.rt1, plan.route("rt1"), plan.start_poses.at(0), sc.sim.seed,
+                                                  parkOutLength(sc)));
   if (formation)
     tractors.push_back(
         std::make_unique<SimTractor>(sc.rt2, plan.route("rt2"), plan.start_poses.at(1), sc.sim.seed + 1, 0.0));
@@ -225,14 +199,11 @@ RunResult runScenario(const ScenarioOptions& sc) {
         tr->plant.command(c.curvature, c.speed);
         // Lateral error (tracker's, against the estimate) by what the vehicle is on.
         const double e = tr->follower.lateralError();
-        if (tr->follower.vehicleTurnState() == kWorking) {
-          tr->lat_sq_pass += e * e;
-          ++tr->lat_n_pass;
+        const bool on_pass = tr->follower.vehicleTurnState() == kWorking;
+        tr->sums.addLateral(e, on_pass);
+        if (on_pass) {
           tr->pass_max_abs_lat = std::max(tr->pass_max_abs_lat, std::fabs(e));
           tr->metrics.max_abs_lateral_pass = std::max(tr->metrics.max_abs_lateral_pass, std::fabs(e));
-        } else {
-          tr->lat_sq_turn += e * e;
-          ++tr->lat_n_turn;
         }
       }
     }
@@ -257,9 +228,7 @@ RunResult runScenario(const ScenarioOptions& sc) {
         tr.turn_started = t;
         tr.turn_held = 0.0;
       } else if (!turning && tr.turning) {
-        tr.turn_time_sum += t_after - tr.turn_started;
-        tr.turn_held_sum += tr.turn_held;
-        ++tr.turns_done;
+        tr.sums.addTurn(t_after - tr.turn_started, tr.turn_held);
       }
       tr.turning = turning;
       const std::size_t vseg = tr.follower.vehicleSegmentIndex();
@@ -332,14 +301,8 @@ RunResult runScenario(const ScenarioOptions& sc) {
     SimTractor& tr = *trp;
     TractorMetrics& tm = tr.metrics;
     if (!tr.done) tm.finish_time = t;
-    tm.lateral_rms_pass = tr.lat_n_pass ? std::sqrt(tr.lat_sq_pass / static_cast<double>(tr.lat_n_pass)) : 0.0;
-    tm.lateral_rms_turn = tr.lat_n_turn ? std::sqrt(tr.lat_sq_turn / static_cast<double>(tr.lat_n_turn)) : 0.0;
     tm.distance_travelled = tr.plant.odometer();
-    double sum = 0.0;
-    for (double w : tm.wait_per_turn) sum += w;
-    tm.mean_wait_per_turn = tm.wait_per_turn.empty() ? 0.0 : sum / static_cast<double>(tm.wait_per_turn.size());
-    tm.turn_time_mean = tr.turns_done ? tr.turn_time_sum / tr.turns_done : 0.0;
-    tm.turn_drive_time_mean = tr.turns_done ? (tr.turn_time_sum - tr.turn_held_sum) / tr.turns_done : 0.0;
+    tr.sums.finish(tm);
     m.tractors.push_back(tm);
   }
   if (formation) {
@@ -368,6 +331,31 @@ RunResult runWithBaseline(const ScenarioOptions& scenario) {
       r.metrics.efficiency_improvement = single.metrics.total_time / r.metrics.total_time - 1.0;
   }
   return r;
+}
+
+double parkOutLength(const ScenarioOptions& sc) {
+  if (sc.mode != ScenarioOptions::Mode::Formation) return 0.0;
+  if (sc.sim.park_out >= 0.0) return sc.sim.park_out;
+  return sc.rt1.footprint.l_rear + sc.rt2.footprint.l_front + sc.cooperation.zoneLimit() +
+         sc.cooperation.zone_hysteresis + 0.5;
+}
+
+TractorRoute withParkOut(TractorRoute route, double length) {
+  constexpr double kStep = 0.5;  // m, longest gap between park-out points
+  if (length <= 0.0 || route.segments.empty() || route.segments.back().points.size() < 2) return route;
+  std::vector<TrajectoryPoint>& pts = route.segments.back().points;
+  const TrajectoryPoint last = pts.back();
+  const int n = static_cast<int>(std::ceil(length / kStep));
+  for (int i = 1; i <= n; ++i) {
+    TrajectoryPoint p = last;
+    const double ds = length * i / n;
+    p.x = last.x + ds * std::cos(last.yaw);
+    p.y = last.y + ds * std::sin(last.yaw);
+    p.s = last.s + ds;
+    p.curvature = 0.0;
+    pts.push_back(p);
+  }
+  return route;
 }
 
 }  // namespace tractor_coop

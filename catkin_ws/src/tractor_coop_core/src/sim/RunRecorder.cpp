@@ -179,14 +179,9 @@ void RunRecorder::add(const RecorderSample& s) {
     t.metrics.skipped_turn_steps = std::max(t.metrics.skipped_turn_steps, x.skipped_turn_steps);
     const double e = x.lateral_error;
     trackCoverage(i, x);
-    if (x.turn_state == kWorking) {
-      t.lat_sq_pass += e * e;
-      ++t.lat_n_pass;
-      t.metrics.max_abs_lateral_pass = std::max(t.metrics.max_abs_lateral_pass, std::fabs(e));
-    } else {
-      t.lat_sq_turn += e * e;
-      ++t.lat_n_turn;
-    }
+    const bool on_pass = x.turn_state == kWorking;
+    t.sums.addLateral(e, on_pass);
+    if (on_pass) t.metrics.max_abs_lateral_pass = std::max(t.metrics.max_abs_lateral_pass, std::fabs(e));
     const bool held = x.held && !x.route_done;
     if (held) {
       t.metrics.total_wait += dt;
@@ -201,9 +196,7 @@ void RunRecorder::add(const RecorderSample& s) {
       t.turn_started = t_before;
       t.turn_held = 0.0;
     } else if (!turning && t.turning) {
-      t.turn_time_sum += s.t - t.turn_started;
-      t.turn_held_sum += t.turn_held;
-      ++t.turns_done;
+      t.sums.addTurn(s.t - t.turn_started, t.turn_held);
     }
     t.turning = turning;
     t.segment = x.segment;
@@ -303,13 +296,7 @@ RunMetrics RunRecorder::metrics(const std::string& failure) const {
     TractorMetrics tm = t.metrics;
     if (!t.done) tm.finish_time = last_t_;
     end = std::max(end, tm.finish_time);
-    tm.lateral_rms_pass = t.lat_n_pass ? std::sqrt(t.lat_sq_pass / static_cast<double>(t.lat_n_pass)) : 0.0;
-    tm.lateral_rms_turn = t.lat_n_turn ? std::sqrt(t.lat_sq_turn / static_cast<double>(t.lat_n_turn)) : 0.0;
-    double sum = 0.0;
-    for (double w : tm.wait_per_turn) sum += w;
-    tm.mean_wait_per_turn = tm.wait_per_turn.empty() ? 0.0 : sum / static_cast<double>(tm.wait_per_turn.size());
-    tm.turn_time_mean = t.turns_done ? t.turn_time_sum / t.turns_done : 0.0;
-    tm.turn_drive_time_mean = t.turns_done ? (t.turn_time_sum - t.turn_held_sum) / t.turns_done : 0.0;
+    t.sums.finish(tm);
     m.tractors.push_back(tm);
   }
   m.total_time = allDone() ? end : last_t_;

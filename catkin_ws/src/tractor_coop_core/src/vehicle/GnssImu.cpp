@@ -8,14 +8,6 @@ namespace tractor_coop {
 
 namespace {
 constexpr double kDegToRad = M_PI / 180.0;
-// Wraps to [-pi, pi) an angle already within a few turns of it (sums and differences of wrapped
-// angles): two compares instead of wrapAngle's fmod on the per-step path.
-inline double wrapNear(double a) {
-  if (!(std::abs(a) < 20.0)) return wrapAngle(a);  // far off (or not finite): the general version
-  while (a >= M_PI) a -= 2.0 * M_PI;
-  while (a < -M_PI) a += 2.0 * M_PI;
-  return a;
-}
 }
 
 void GnssParams::validate(const std::string& name) const {

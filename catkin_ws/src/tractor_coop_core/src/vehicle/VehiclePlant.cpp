@@ -15,14 +15,6 @@ constexpr double kTimeEps = 1e-9;
 // approaches zero), m/s.
 constexpr double kStandstillSpeed = 0.01;
 
-// Wraps to [-pi, pi) an angle already within a few turns of it (sums and differences of wrapped
-// angles): two compares instead of wrapAngle's fmod on the per-step path.
-inline double wrapNear(double a) {
-  if (!(std::abs(a) < 20.0)) return wrapAngle(a);  // far off (or not finite): the general version
-  while (a >= M_PI) a -= 2.0 * M_PI;
-  while (a < -M_PI) a += 2.0 * M_PI;
-  return a;
-}
 // sin(x) / x. Per sub-step |x| = |curvature * ds| / 2 is below 0.01, where the series is exact to
 // rounding (next term x^6 / 5040 < 2e-16), saving a sine per step.
 double sinc(double x) {

@@ -28,7 +28,7 @@ class SegmentBuilder {
     }
     const int n = std::max(1, static_cast<int>(std::ceil(length / spacing_ - 1e-9)));
     const double step = length / n;
-    const double sgn = dir == Direction::Forward ? 1.0 : -1.0;
+    const double sgn = directionSign(dir);
     for (int i = 0; i < n; ++i) {
       const double ds = sgn * step;  // signed along body x
       const double dyaw = curvature * ds;
@@ -74,14 +74,20 @@ inline Segment straightPass(const Pose2& start, double length, int swath, double
   return seg;
 }
 
-/// The paper's reversing U-turn to the adjacent pass on the left (w < 2r): 1 A->B straight, 2
-/// quarter arc to C, 3 reverse C->D (2r - w), 5 quarter arc onto the next pass, 6 forward to F, 7
-/// back to E, 8 forward E->G (the next pass start, level with A), 9 done at G.
-inline Segment reversingUTurn(const Pose2& a, double w, double r, int swath, double speed, double spacing = 0.1) {
+/// An empty turn segment from `swath` to the next one.
+inline Segment turnSegment(int swath) {
   Segment seg;
   seg.kind = Segment::Kind::Turn;
   seg.swath = swath;
   seg.next_swath = swath + 1;
+  return seg;
+}
+
+/// The paper's reversing U-turn to the adjacent pass on the left (w < 2r): 1 A->B straight, 2
+/// quarter arc to C, 3 reverse C->D (2r - w), 5 quarter arc onto the next pass, 6 forward to F, 7
+/// back to E, 8 forward E->G (the next pass start, level with A), 9 done at G.
+inline Segment reversingUTurn(const Pose2& a, double w, double r, int swath, double speed, double spacing = 0.1) {
+  Segment seg = turnSegment(swath);
   const double b_len = 1.0, f_len = 4.0, e_len = 6.0;
   SegmentBuilder b(&seg, a, spacing, speed);
   b.leg(b_len, 0.0, Direction::Forward, 1);
@@ -97,10 +103,7 @@ inline Segment reversingUTurn(const Pose2& a, double w, double r, int swath, dou
 
 /// Forward-only U-turn for w >= 2r (skip-path case): 1, 2, 4 (forward C->D, w - 2r), 5, 8, 9.
 inline Segment forwardUTurn(const Pose2& a, double w, double r, int swath, double speed, double spacing = 0.1) {
-  Segment seg;
-  seg.kind = Segment::Kind::Turn;
-  seg.swath = swath;
-  seg.next_swath = swath + 1;
+  Segment seg = turnSegment(swath);
   SegmentBuilder b(&seg, a, spacing, speed);
   b.leg(1.0, 0.0, Direction::Forward, 1);
   b.leg(0.5 * M_PI * r, 1.0 / r, Direction::Forward, 2);

@@ -5,22 +5,12 @@
 
 #include "ClosedLoop.hpp"
 #include "HandRoutes.hpp"
-#include "tractor_coop_core/common/YamlRead.hpp"
+#include "ShippedTractor.hpp"
 
 using namespace tractor_coop;
 using namespace tractor_coop::test;
 
 namespace {
-struct Tractor {
-  VehicleParams vehicle;
-  GnssParams gnss;
-  TrackerParams tracker;
-};
-Tractor load(const std::string& id) {
-  const YamlReader doc =
-      YamlReader::fromFile(std::string(TRACTOR_COOP_REPO_DIR) + "/config/tractors/" + id + ".yaml");
-  return {VehicleParams::fromYaml(doc), GnssParams::fromYaml(doc), TrackerParams::fromYaml(doc)};
-}
 void print(const std::string& what, const ClosedLoopResult& r) {
   auto row = [&](const char* kind, const ErrorStats& s) {
     std::printf("  %-28s %-13s n=%6ld mean=%+.4f mean|e|=%.4f rms=%.4f max=%.4f m\n", what.c_str(), kind, s.n,
@@ -38,7 +28,7 @@ void print(const std::string& what, const ClosedLoopResult& r) {
 class ClosedLoopShipped : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ClosedLoopShipped, SwathTurnSwathMeetsThePaperAccuracy) {
-  const Tractor t = load(GetParam());
+  const TractorConfig t = shippedTractor(GetParam());
   const TractorRoute route = passTurnPass(100.0, 2.2, t.vehicle.min_turn_radius, t.vehicle.work_speed);
   const ClosedLoopResult r = runClosedLoop(route, t.vehicle, t.vehicle, t.gnss, t.tracker, 2016, 0.05, 900.0);
   print(GetParam() + " shipped", r);
@@ -61,7 +51,7 @@ TEST_P(ClosedLoopShipped, SwathTurnSwathMeetsThePaperAccuracy) {
 INSTANTIATE_TEST_SUITE_P(Tractors, ClosedLoopShipped, ::testing::Values("rt1", "rt2"));
 
 TEST(ClosedLoop, SameSeedGivesTheSameRunAndAnotherSeedADifferentOne) {
-  const Tractor t = load("rt1");
+  const TractorConfig t = shippedTractor("rt1");
   const TractorRoute route = passTurnPass(30.0, 2.2, 4.0, t.vehicle.work_speed);
   const ClosedLoopResult a = runClosedLoop(route, t.vehicle, t.vehicle, t.gnss, t.tracker, 9, 0.05, 600.0);
   const ClosedLoopResult b = runClosedLoop(route, t.vehicle, t.vehicle, t.gnss, t.tracker, 9, 0.05, 600.0);
@@ -76,7 +66,7 @@ TEST(ClosedLoop, SameSeedGivesTheSameRunAndAnotherSeedADifferentOne) {
 TEST(ClosedLoop, DeadTimeCompensationIsWhatMakesTheAccuracy) {
   // The same run without the Smith predictor: a 1.8 s dead time at 3 km/h is 1.5 m of travel
   // before a steering command acts, which the plain law cannot cope with.
-  Tractor t = load("rt1");
+  TractorConfig t = shippedTractor("rt1");
   t.tracker.dead_time_compensation = false;
   const TractorRoute route = passTurnPass(100.0, 2.2, 4.0, t.vehicle.work_speed);
   const ClosedLoopResult r = runClosedLoop(route, t.vehicle, t.vehicle, t.gnss, t.tracker, 2016, 0.05, 900.0);
@@ -86,7 +76,7 @@ TEST(ClosedLoop, DeadTimeCompensationIsWhatMakesTheAccuracy) {
 
 TEST(ClosedLoop, ToleratesAModelMismatch) {
   // Plant slower and later than the follower believes: 2.0 s dead time, 1.0 s lag, 22 deg/s steering.
-  const Tractor t = load("rt1");
+  const TractorConfig t = shippedTractor("rt1");
   VehicleParams plant = t.vehicle;
   plant.dead_time = 2.0;
   plant.speed_time_constant = 1.0;
@@ -101,7 +91,7 @@ TEST(ClosedLoop, ToleratesAModelMismatch) {
 
 TEST(ClosedLoop, CorrelatedRtkNoiseStillMeetsThePaperAccuracy) {
   // Real RTK errors wander slowly; 2 s Gauss-Markov noise of the same 2.5 cm std.
-  Tractor t = load("rt1");
+  TractorConfig t = shippedTractor("rt1");
   t.gnss.rtk_noise_correlation_time = 2.0;
   const TractorRoute route = passTurnPass(100.0, 2.2, 4.0, t.vehicle.work_speed);
   const ClosedLoopResult r = runClosedLoop(route, t.vehicle, t.vehicle, t.gnss, t.tracker, 2016, 0.05, 900.0);

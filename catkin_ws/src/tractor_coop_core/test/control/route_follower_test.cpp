@@ -8,8 +8,8 @@
 
 #include "ClosedLoop.hpp"
 #include "HandRoutes.hpp"
+#include "ShippedTractor.hpp"
 #include "tractor_coop_core/common/Validate.hpp"
-#include "tractor_coop_core/common/YamlRead.hpp"
 #include "tractor_coop_core/testing/ErrorOf.hpp"
 
 // Counts heap allocations while `g_counting` is set (this test executable only). The replacement
@@ -32,20 +32,8 @@ using namespace tractor_coop;
 using tractor_coop::test_support::errorOf;
 using namespace tractor_coop::test;
 
-namespace {
-struct Tractor {
-  VehicleParams vehicle;
-  GnssParams gnss;
-  TrackerParams tracker;
-};
-Tractor rt1() {
-  const YamlReader doc = YamlReader::fromFile(std::string(TRACTOR_COOP_REPO_DIR) + "/config/tractors/rt1.yaml");
-  return {VehicleParams::fromYaml(doc), GnssParams::fromYaml(doc), TrackerParams::fromYaml(doc)};
-}
-}  // namespace
-
 TEST(RouteFollower, StopHoldsTheTractorAndResumeCarriesOn) {
-  const Tractor t = rt1();
+  const TractorConfig t = shippedTractor("rt1");
   const TractorRoute route = passTurnPass(40.0, 2.2, 4.0, t.vehicle.work_speed);
   ClosedLoopSim sim(route, t.vehicle, t.gnss, t.tracker, 3, 0.05);
   ASSERT_TRUE(sim.runUntil([&] { return sim.plant.pose().x > 15.0; }, 60.0));
@@ -66,7 +54,7 @@ TEST(RouteFollower, StopHoldsTheTractorAndResumeCarriesOn) {
 }
 
 TEST(RouteFollower, SpeedLimitCapsAndSetpointReplacesThePlanOnPasses) {
-  const Tractor t = rt1();
+  const TractorConfig t = shippedTractor("rt1");
   const TractorRoute route = passTurnPass(60.0, 2.2, 4.0, t.vehicle.work_speed);
   ClosedLoopSim sim(route, t.vehicle, t.gnss, t.tracker, 4, 0.05);
   sim.follower.setSpeedLimit(0.5);
@@ -88,7 +76,7 @@ TEST(RouteFollower, SpeedLimitCapsAndSetpointReplacesThePlanOnPasses) {
 }
 
 TEST(RouteFollower, SkipTurnStepAbandonsTheReverseLegAndFinishesTheTurn) {
-  const Tractor t = rt1();
+  const TractorConfig t = shippedTractor("rt1");
   const TractorRoute route = passTurnPass(30.0, 2.2, 4.0, t.vehicle.work_speed);
   ClosedLoopSim sim(route, t.vehicle, t.gnss, t.tracker, 5, 0.05);
   EXPECT_FALSE(sim.follower.skipTurnStep());  // working on a pass: nothing to skip
@@ -114,7 +102,7 @@ TEST(RouteFollower, SkipTurnStepAbandonsTheReverseLegAndFinishesTheTurn) {
 }
 
 TEST(RouteFollower, ForwardOnlyTurnEntersItsStatesInOrder) {
-  const Tractor t = rt1();
+  const TractorConfig t = shippedTractor("rt1");
   const TractorRoute route = passTurnPass(30.0, 8.8, 4.0, t.vehicle.work_speed, true);
   const ClosedLoopResult r = runClosedLoop(route, t.vehicle, t.vehicle, t.gnss, t.tracker, 6, 0.05, 400.0);
   ASSERT_TRUE(r.done);
@@ -125,7 +113,7 @@ TEST(RouteFollower, ForwardOnlyTurnEntersItsStatesInOrder) {
 }
 
 TEST(RouteFollower, ExposesThePassGeometryAndDistanceToItsEnd) {
-  const Tractor t = rt1();
+  const TractorConfig t = shippedTractor("rt1");
   const TractorRoute route = passTurnPass(50.0, 2.2, 4.0, t.vehicle.work_speed);
   ClosedLoopSim sim(route, t.vehicle, t.gnss, t.tracker, 7, 0.05);
   ASSERT_TRUE(sim.runUntil([&] { return sim.plant.pose().x > 20.0; }, 60.0));
@@ -147,7 +135,7 @@ TEST(RouteFollower, ExposesThePassGeometryAndDistanceToItsEnd) {
 }
 
 TEST(RouteFollower, PerStepPathDoesNotAllocate) {
-  const Tractor t = rt1();
+  const TractorConfig t = shippedTractor("rt1");
   const TractorRoute route = passTurnPass(30.0, 2.2, 4.0, t.vehicle.work_speed);
   ClosedLoopSim sim(route, t.vehicle, t.gnss, t.tracker, 8, 0.05);
   sim.step();  // first update initialises the models

@@ -8,20 +8,30 @@
 using namespace tractor_coop;
 using Eigen::Vector2d;
 
+namespace {
+// Eq. 13's L1, L2, l, d, d1, d2, d3 and the signed spacing (longitudinal, lateral), by hand.
+struct Eq13 {
+  double L1, L2, l, d, d1, d2, d3, longitudinal, lateral;
+};
+void expectEq13(const FormationGeometry& g, const Eq13& hand) {
+  EXPECT_NEAR(g.L1, hand.L1, 1e-12);
+  EXPECT_NEAR(g.L2, hand.L2, 1e-12);
+  EXPECT_NEAR(g.l, hand.l, 1e-12);
+  EXPECT_NEAR(g.d, hand.d, 1e-12);
+  EXPECT_NEAR(g.d1, hand.d1, 1e-12);
+  EXPECT_NEAR(g.d2, hand.d2, 1e-12);
+  EXPECT_NEAR(g.d3, hand.d3, 1e-12);
+  EXPECT_NEAR(g.longitudinal, hand.longitudinal, 1e-12);
+  EXPECT_NEAR(g.lateral, hand.lateral, 1e-12);
+}
+}  // namespace
+
 // Pass along +x; RT1 0.1 m left of the line, RT2 2.1 m right of it, 12 m behind.
 TEST(FormationGeometry, Eq13ByHandOnAnAxisAlignedPass) {
   const FormationGeometry g = formationGeometry({0, 0}, {100, 0}, {60, 0.1}, {48, -2.1});
-  EXPECT_NEAR(g.L1, 0.1, 1e-12);
-  EXPECT_NEAR(g.L2, 2.1, 1e-12);
-  EXPECT_NEAR(g.l, -2.0, 1e-12);
-  // |RT1 - RT2|^2 = 12^2 + 2.2^2 = 148.84; minus l^2 = 4 -> 144.84. Eq. 13's d is not 12 here because
-  // the tractors are on opposite sides of the line and L1, L2 are unsigned.
-  EXPECT_NEAR(g.d, std::sqrt(144.84), 1e-12);
-  EXPECT_NEAR(g.d1, 40.0, 1e-12);
-  EXPECT_NEAR(g.d2, 52.0, 1e-12);
-  EXPECT_NEAR(g.d3, 100.0, 1e-12);
-  EXPECT_NEAR(g.longitudinal, 12.0, 1e-12);
-  EXPECT_NEAR(g.lateral, 2.2, 1e-12);
+  // d: |RT1 - RT2|^2 = 12^2 + 2.2^2 = 148.84; minus l^2 = 4 -> 144.84. Eq. 13's d is not 12 here
+  // because the tractors are on opposite sides of the line and L1, L2 are unsigned.
+  expectEq13(g, {0.1, 2.1, -2.0, std::sqrt(144.84), 40.0, 52.0, 100.0, 12.0, 2.2});
   EXPECT_NEAR(g.rt1_progress, 60.0, 1e-12);
   EXPECT_NEAR(g.rt1_to_end, 40.0, 1e-12);
   EXPECT_NEAR(g.rt2_to_end, 52.0, 1e-12);
@@ -31,15 +41,7 @@ TEST(FormationGeometry, Eq13ByHandOnAnAxisAlignedPass) {
 // RT1 = start + 20 u + 1 n = (21.2, 36.6); RT2 = start + 8 u - 1.2 n = (15.76, 25.68).
 TEST(FormationGeometry, Eq13ByHandOnADiagonalPass) {
   const FormationGeometry g = formationGeometry({10, 20}, {40, 60}, {21.2, 36.6}, {15.76, 25.68});
-  EXPECT_NEAR(g.L1, 1.0, 1e-12);
-  EXPECT_NEAR(g.L2, 1.2, 1e-12);
-  EXPECT_NEAR(g.l, -0.2, 1e-12);
-  EXPECT_NEAR(g.d, std::sqrt(148.84 - 0.04), 1e-12);
-  EXPECT_NEAR(g.d1, 30.0, 1e-12);
-  EXPECT_NEAR(g.d2, 42.0, 1e-12);
-  EXPECT_NEAR(g.d3, 50.0, 1e-12);
-  EXPECT_NEAR(g.longitudinal, 12.0, 1e-12);
-  EXPECT_NEAR(g.lateral, 2.2, 1e-12);
+  expectEq13(g, {1.0, 1.2, -0.2, std::sqrt(148.84 - 0.04), 30.0, 42.0, 50.0, 12.0, 2.2});
 }
 
 // Same side of the line: Eq. 13's d equals the longitudinal spacing exactly.

@@ -54,6 +54,13 @@ CooperationOptions coopOptions(SafetyModel model) {
   return o;
 }
 
+// The options of the prediction tests: the 2.5 s horizon set explicitly.
+CooperationOptions predictiveOptions(SafetyModel model) {
+  CooperationOptions o = coopOptions(model);
+  o.prediction_horizon = 2.5;
+  return o;
+}
+
 FormationOptions pOnly() {
   FormationOptions f;
   f.ki = 0.0;
@@ -67,6 +74,20 @@ double centreGapFor(SafetyModel model, double zone_distance) {
   const double r1 = std::sqrt(1.15 * 1.15 + 3.0 * 3.0);  // Eq. 1
   const double r2 = std::sqrt(1.15 * 1.15 + 3.3 * 3.3);
   return zone_distance + r1 + r2;  // Eq. 2
+}
+
+// RT1 at (150, 20) heading +x, RT2 in line behind it with `clearance` m of zone distance; both on
+// formation pass `pass` (lines of pass 0) with the given T_F and speeds.
+struct InLine {
+  TractorObservation rt1, rt2;
+};
+InLine inLine(SafetyModel model, double clearance, int pass, TurnState rt1_tf, double rt1_speed, TurnState rt2_tf,
+              double rt2_speed) {
+  InLine p{obs({150, 20, 0}, pass, rt1_tf, rt1Pass(0)),
+           obs({150.0 - centreGapFor(model, clearance), 20, 0}, pass, rt2_tf, rt2Pass(0))};
+  p.rt1.speed = rt1_speed;
+  p.rt2.speed = rt2_speed;
+  return p;
 }
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
@@ -126,8 +147,7 @@ TEST_P(ByModel, Step1RT2StopsAtD2LimitWhileRT1TurnStateBelow4) {
 }
 
 TEST_P(ByModel, Step1PredictsD2SoRT2StopsBeforeItsLimitNotBeyond) {
-  CooperationOptions o = coopOptions(GetParam());
-  o.prediction_horizon = 2.5;
+  CooperationOptions o = predictiveOptions(GetParam());
   const TractorObservation rt1 = obs({106, 8, kPi / 2}, 0, 2, rt1Pass(0));
   TractorObservation rt2 = obs({95.0, 1.1, 0}, 0, 0, rt2Pass(0));  // d2 = 5 m
   rt2.speed = 0.5;
@@ -214,15 +234,11 @@ TEST_P(ByModel, NoSkipUnlessRT2WasAlreadyWaitingAndZonesTooClose) {
 
 TEST_P(ByModel, PredictionStopsRT2BeforeTheGapCloses) {
   const SafetyModel model = GetParam();
-  CooperationOptions o = coopOptions(model);
-  o.prediction_horizon = 2.5;
+  CooperationOptions o = predictiveOptions(model);
   const double limit = o.zoneLimit();
   // RT1 standing, RT2 closing in at 0.5 m/s with 1.0 m of clearance: 2.5 s * 0.5 m/s = 1.25 m ahead
   // the gap is -0.25 m, so with the default horizon RT2 is stopped now, while the gap is still 1.0 m.
-  TractorObservation rt1 = obs({150, 20, 0}, 0, 5, rt1Pass(0));
-  rt1.speed = 0.0;
-  TractorObservation rt2 = obs({150.0 - centreGapFor(model, limit + 1.0), 20, 0}, 0, 1, rt2Pass(0));
-  rt2.speed = 0.5;
+  auto [rt1, rt2] = inLine(model, limit + 1.0, 0, 5, 0.0, 1, 0.5);
   TurningCooperation predictive(o, pOnly(), kRT1, kRT2);
   CooperationOutput out = predictive.step(0.1, rt1, rt2);
   EXPECT_NEAR(out.status.zone_distance, limit + 1.0, 1e-9);
@@ -244,16 +260,12 @@ TEST_P(ByModel, PredictionStopsRT2BeforeTheGapCloses) {
 
 TEST_P(ByModel, PredictionStopsAtTheTractorsOwnStoppingPoint) {
   const SafetyModel model = GetParam();
-  CooperationOptions o = coopOptions(model);
-  o.prediction_horizon = 2.5;
+  CooperationOptions o = predictiveOptions(model);
   const double limit = o.zoneLimit();
   // RT1 parked (route done); RT2 1.0 m of clearance away, intending 0.5 m/s, but its own route ends
   // 0.3 m further on: predicted clearance 0.7 m, so it may drive there.
-  TractorObservation rt1 = obs({150, 20, 0}, 3, 0, rt1Pass(0));
-  rt1.speed = 0.0;
+  auto [rt1, rt2] = inLine(model, limit + 1.0, 3, 0, 0.0, 0, 0.5);
   rt1.route_done = true;
-  TractorObservation rt2 = obs({150.0 - centreGapFor(model, limit + 1.0), 20, 0}, 3, 0, rt2Pass(0));
-  rt2.speed = 0.5;
   rt2.intended_speed = 0.5;
   rt2.stop_distance = 0.3;
   TurningCooperation coop(o, pOnly(), kRT1, kRT2);
@@ -268,17 +280,13 @@ TEST_P(ByModel, PredictionStopsAtTheTractorsOwnStoppingPoint) {
 
 TEST_P(ByModel, PredictionStopsARolloutAtItsCusp) {
   const SafetyModel model = GetParam();
-  CooperationOptions o = coopOptions(model);
-  o.prediction_horizon = 2.5;
+  CooperationOptions o = predictiveOptions(model);
   const double limit = o.zoneLimit();
   // RT1 parked; RT2 1.0 m of clearance behind it still rolls towards it at 0.5 m/s, but its
   // navigator already reverses (intended -0.5 m/s) after a cusp 0.3 m ahead: predicted clearance
   // 0.7 m, no stop. Unknown rollout: 1.25 m ahead at the observed speed, too close.
-  TractorObservation rt1 = obs({150, 20, 0}, 3, 0, rt1Pass(0));
-  rt1.speed = 0.0;
+  auto [rt1, rt2] = inLine(model, limit + 1.0, 3, 0, 0.0, 0, 0.5);
   rt1.route_done = true;
-  TractorObservation rt2 = obs({150.0 - centreGapFor(model, limit + 1.0), 20, 0}, 3, 0, rt2Pass(0));
-  rt2.speed = 0.5;
   rt2.intended_speed = -0.5;
   rt2.rollout_distance = 0.3;
   TurningCooperation coop(o, pOnly(), kRT1, kRT2);
@@ -307,8 +315,7 @@ TEST(TurningCooperation, PredictionFollowsTheCurrentArc) {
   rt1.curvature = 0.25;
   TractorObservation rt2 = obs({140, 24.0, 0}, 0, 1, rt2Pass(0));
   rt2.speed = 0.0;
-  CooperationOptions o = coopOptions(SafetyModel::Rectangle);
-  o.prediction_horizon = 2.5;
+  const CooperationOptions o = predictiveOptions(SafetyModel::Rectangle);
   TurningCooperation coop(o, pOnly(), kRT1, kRT2);
   CooperationOutput out = coop.step(0.1, rt1, rt2);
   EXPECT_GT(out.status.zone_distance, 2.0);
@@ -327,10 +334,7 @@ TEST_P(ByModel, PredictionLetsRT1SkipItsReverseLegBeforeTheGapCloses) {
   TurningCooperation coop(coopOptions(model), pOnly(), kRT1, kRT2);
   const double limit = coop.options().zoneLimit();
   // RT1 reversing (T_F 7) at 0.5 m/s towards a standing RT2, 1.0 m of clearance now.
-  TractorObservation rt1 = obs({150, 20, 0}, 0, 7, rt1Pass(0));
-  rt1.speed = -0.5;
-  TractorObservation rt2 = obs({150.0 - centreGapFor(model, limit + 1.0), 20, 0}, 0, 0, rt2Pass(0));
-  rt2.speed = 0.0;
+  const auto [rt1, rt2] = inLine(model, limit + 1.0, 0, 7, -0.5, 0, 0.0);
   EXPECT_TRUE(coop.step(0.1, rt1, rt2).rt2.stop);          // RT2 told to wait
   EXPECT_TRUE(coop.step(0.1, rt1, rt2).rt1.skip_turn_step);  // and RT1 abandons the reverse leg
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "tractor_coop_link/Envelope.hpp"
@@ -24,6 +25,14 @@ std::string str(const T& v) {
   return s.str();
 }
 
+// The wire form of the command's speeds, the same in LCM and ROS: NaN means no setpoint, and a
+// negative (or NaN) setpoint or limit received counts as none / 0.
+double wireSetpoint(const std::optional<double>& v) { return v ? *v : kNaN; }
+std::optional<double> setpointFromWire(double v) {
+  return std::isfinite(v) && v >= 0.0 ? std::optional<double>(v) : std::nullopt;
+}
+double limitFromWire(double v) { return v >= 0.0 ? v : 0.0; }  // NaN compares false -> 0
+
 diagnostic_msgs::KeyValue kv(const std::string& key, const std::string& value) {
   diagnostic_msgs::KeyValue k;
   k.key = key;
@@ -36,7 +45,7 @@ diagnostic_msgs::KeyValue kv(const std::string& key, const std::string& value) {
 coop_command_t toLcm(const tractor_coop::CooperationCommand& c, std::int64_t stamp_ns) {
   coop_command_t m{};
   m.stamp_ns = stamp_ns;
-  m.target_speed = c.speed_setpoint ? *c.speed_setpoint : kNaN;
+  m.target_speed = wireSetpoint(c.speed_setpoint);
   m.action = c.stop ? +coop_command_t::ACTION_STOP : +coop_command_t::ACTION_RESUME;
   m.skip_turn_state = c.skip_turn_step ? 7 : 0;
   m.speed_limit = c.speed_limit;
@@ -53,8 +62,8 @@ tractor_coop::CooperationCommand fromLcm(const coop_command_t& m, bool previous_
     c.stop = false;
   else
     c.stop = previous_stop;
-  if (std::isfinite(m.target_speed) && m.target_speed >= 0.0) c.speed_setpoint = m.target_speed;
-  c.speed_limit = (m.speed_limit >= 0.0) ? m.speed_limit : 0.0;  // NaN compares false -> 0
+  c.speed_setpoint = setpointFromWire(m.target_speed);
+  c.speed_limit = limitFromWire(m.speed_limit);
   c.skip_turn_step = m.skip_turn_state == 7;
   const char* r = reinterpret_cast<const char*>(m.reason);
   c.wait_reason.assign(r, strnlen(r, sizeof(m.reason)));
@@ -67,7 +76,7 @@ tractor_coop_msgs::CoopCommand toMessage(const tractor_coop::CooperationCommand&
   m.header.stamp = stamp;
   m.tractor_id = tractor_id;
   m.stop = c.stop;
-  m.speed_setpoint = c.speed_setpoint ? *c.speed_setpoint : kNaN;
+  m.speed_setpoint = wireSetpoint(c.speed_setpoint);
   m.speed_limit = c.speed_limit;
   m.skip_turn_step = c.skip_turn_step;
   m.reason = c.wait_reason;
@@ -77,8 +86,8 @@ tractor_coop_msgs::CoopCommand toMessage(const tractor_coop::CooperationCommand&
 tractor_coop::CooperationCommand fromMessage(const tractor_coop_msgs::CoopCommand& m) {
   tractor_coop::CooperationCommand c;
   c.stop = m.stop;
-  if (std::isfinite(m.speed_setpoint) && m.speed_setpoint >= 0.0) c.speed_setpoint = m.speed_setpoint;
-  c.speed_limit = m.speed_limit >= 0.0 ? m.speed_limit : 0.0;
+  c.speed_setpoint = setpointFromWire(m.speed_setpoint);
+  c.speed_limit = limitFromWire(m.speed_limit);
   c.skip_turn_step = m.skip_turn_step;
   c.wait_reason = m.reason;
   return c;

@@ -2,6 +2,8 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
+
 namespace tractor_coop {
 
 /// Planar pose in the map frame (REP 103: x east/along the rows, y left, yaw counter-clockwise
@@ -20,5 +22,14 @@ struct Pose2 {
 
 /// Wraps an angle to [-pi, pi).
 double wrapAngle(double angle);
+
+/// wrapAngle for an angle already within a few turns of [-pi, pi) (sums and differences of wrapped
+/// angles): two compares instead of wrapAngle's fmod on the per-step paths.
+inline double wrapNear(double a) {
+  if (!(std::abs(a) < 20.0)) return wrapAngle(a);  // far off (or not finite): the general version
+  while (a >= M_PI) a -= 2.0 * M_PI;
+  while (a < -M_PI) a += 2.0 * M_PI;
+  return a;
+}
 
 }  // namespace tractor_coop

@@ -12,6 +12,9 @@ namespace tractor_coop {
 /// (the body faces away from the direction of travel).
 enum class Direction : std::int8_t { Forward = 1, Reverse = -1 };
 
+/// +1 forward, -1 reverse: the sign of the body-frame speed when driving in direction `d`.
+inline double directionSign(Direction d) { return d == Direction::Forward ? 1.0 : -1.0; }
+
 /// Turn state flag T_F of the paper. 0 means working on a pass (not turning); 1..9 are the
 /// headland U-turn states of Fig. 4 (1: A->B straight, 2: max-steer arc to C, 3: reverse C->D,
 /// 4: forward C->D, 5: arc onto the next pass, 6: straight to F, 7: reverse to E, 8: E->G

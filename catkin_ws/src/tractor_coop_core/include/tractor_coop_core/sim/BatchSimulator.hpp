@@ -26,4 +26,14 @@ RunResult runScenario(const ScenarioOptions& scenario);
 /// field, filling single_total_time and efficiency_improvement (E_w = T_one / T_two - 1).
 RunResult runWithBaseline(const ScenarioOptions& scenario);
 
+/// RT1's park-out length in m (SimOptions::park_out): in formation mode sim.park_out when >= 0,
+/// else rt1.l_rear + rt2.l_front + zone limit + hysteresis + 0.5 m; 0 in single mode.
+double parkOutLength(const ScenarioOptions& scenario);
+
+/// `route` with its last segment driven on straight by `length` m (the park-out leg: points every
+/// <= 0.5 m along the last point's yaw, s continued, curvature 0). The batch simulator and the ROS
+/// nodes (tractor_coop_ros::loadJob) extend RT1's route with it, so both drive the same route.
+/// Unchanged when length <= 0 or the last segment has fewer than 2 points.
+TractorRoute withParkOut(TractorRoute route, double length);
+
 }  // namespace tractor_coop

@@ -13,6 +13,7 @@
 #include "tractor_coop_core/safety/TractorFootprint.hpp"
 #include "tractor_coop_core/sim/Metrics.hpp"
 #include "tractor_coop_core/sim/Scenario.hpp"
+#include "tractor_coop_core/sim/TractorSums.hpp"
 
 namespace tractor_coop {
 
@@ -102,10 +103,8 @@ class RunRecorder {
     bool done = false;
     bool held = false;
     bool turning = false;
-    double turn_started = 0.0, turn_held = 0.0, turn_time_sum = 0.0, turn_held_sum = 0.0;
-    int turns_done = 0;
-    double lat_sq_pass = 0.0, lat_sq_turn = 0.0;
-    long lat_n_pass = 0, lat_n_turn = 0;
+    double turn_started = 0.0, turn_held = 0.0;
+    TractorSums sums;  // lateral error and turn times
     double pass_max_abs_lat = 0.0;
     const RecorderPass* eval_pass = nullptr;  // the pass being judged for coverage
     double pass_progress = 0.0;               // m, furthest point reached along it

@@ -37,6 +37,7 @@ MAX_DECEL = float(cfg["vehicle"]["max_decel"])
 EPOCH = float(cfg["gnss"]["period"])
 STANDSTILL = 0.05    # m/s: below the tracker's creep speed (the plant's speed decays exponentially)
 STARTUP_REASONS = ("", "recovering")  # once the pose was first good
+CLOCK_START = 1.0    # s, sim_clock ~start_time: its first tick
 
 
 def after_first_good(reasons):
@@ -141,6 +142,14 @@ def body(run):
     fault("jump_5m", lambda: offset_pub.publish(Vector3(0.0, 5.0, 0.0)), lambda: offset_pub.publish(Vector3(0, 0, 0)),
           "jumped", r"offset \[0.00 5.00 0.00\]")
     run.check_safe_and_covered(run.wait_done(150.0))
+    # The ECU's first cycle was stamped with its timer's stale expected time (0.05 s, before the
+    # clock's first tick); it carries cycleTime now.
+    with run.lock:
+        first = {rt: min((r[1] for r in run.truth[rt]), default=None) for rt in run.TRACTORS}
+    if all(v is not None for v in first.values()):
+        report.measure("first_ground_truth_stamp", min(first.values()), "s sim")
+    report.check("ecu_stamps_on_the_clock", all(v is not None and v >= CLOCK_START - 1e-6 for v in first.values()),
+                 "first ground-truth stamps %s, the clock starts at %.1f s" % (first, CLOCK_START))
     with run.lock:
         unexpected = sorted(set(m.data for _, m in after_first_good(reasons) if m.data not in STARTUP_REASONS and
                                 "RTK fix lost" not in m.data and "jumped" not in m.data))

@@ -25,6 +25,7 @@ class DescriptorCanDriver : public CanDriver {
   std::string name() const override { return name_; }
 
  protected:
+  /// `name`: the interface or bus name (the derived constructor validates it). Closed, accept all.
   explicit DescriptorCanDriver(std::string name);
 
   /// Waits until the descriptor is readable or `deadline` has passed, retrying on EINTR:

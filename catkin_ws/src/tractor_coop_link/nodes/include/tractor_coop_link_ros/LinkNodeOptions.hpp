@@ -17,6 +17,7 @@ struct LinkNodeOptions {
   std::string map_frame = "map";  ///< ~map_frame, header frame of republished states
   double hold_period = 0.1;       ///< s (wall), ~hold_period, [0.01, 1]
 
+  /// This end's tractor id ("rt1" for link_client) and the other end's.
   const std::string& self() const { return endpoint.config.options.self_id; }
   const std::string& peer() const { return endpoint.config.options.peer_id; }
 };

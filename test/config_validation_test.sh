@@ -7,6 +7,8 @@
 #     scenario, bad scenario values, ...) on a loopback CAN bus that `loopback_can dump` watches:
 #     it must exit non-zero, name the parameter in its output, and put zero frames on the bus. A
 #     control run with good parameters must put frames on the same bus (the listener works).
+#  3. The ECU stub node the same way (cycle period that does not divide the GNSS period, timeouts,
+#     driver, bus, tractor config, address), with its own control run.
 # Usage: config_validation_test.sh <junit.xml>
 set -u
 source "$(dirname "$0")/../scripts/lib/systest_env.sh" "${1:-}" config_validation_test
@@ -170,10 +172,10 @@ def names(text, expected):
     return expected in text
 
 
-def navigator_args(params, node_name):
+def node_args(exe, params, node_name):
     # A node name of its own per run: private parameters set with _name:=value stay on the
     # parameter server after the node exits and would leak into the next run.
-    args = [navigator, "__name:=" + node_name]
+    args = [exe, "__name:=" + node_name]
     for k, v in params.items():
         if v is None:
             continue
@@ -183,32 +185,42 @@ def navigator_args(params, node_name):
     return args
 
 
-for name, override, expected in bad_runs:
-    params = dict(good)
+def navigator_args(params, node_name):
+    return node_args(navigator, params, node_name)
+
+
+def bad_run(who, exe, good_params, name, override, expected):
+    """Starts exe with good_params changed by override; passes when it exits non-zero, its output
+    names `expected` and it put no frame on the bus first."""
+    params = dict(good_params)
     params.update(override)
     drain()
     before = len(frames)
     try:
-        p = subprocess.run(navigator_args(params, "nav_" + name), env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                           text=True, timeout=60)
+        p = subprocess.run(node_args(exe, params, who[:3] + "_" + name), env=env, stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, text=True, timeout=60)
         rc, text = p.returncode, p.stdout
     except subprocess.TimeoutExpired as e:
         rc, text = None, (e.stdout or "")
-    # Frames the navigator sent before it exited are in the listener's queue by now (the loopback
-    # bus delivers on send); one more listener read would only wait for nothing.
+    # Frames the node sent before it exited are in the listener's queue by now (the loopback bus
+    # delivers on send); one more listener read would only wait for nothing.
     drain()
     sent = len(frames) - before
     failure = None
     if rc is None:
-        failure = "navigator did not exit within 60 s"
+        failure = "%s did not exit within 60 s" % who
     elif rc == 0:
-        failure = "navigator exited 0"
+        failure = "%s exited 0" % who
     elif not names(text, expected):
         failure = "output does not name %s: %s" % (expected, text.strip()[-600:])
     elif sent:
         failure = "%d CAN frames on the bus before the exit: %s" % (sent, frames[before:before + 3])
-    print("navigator %s: rc=%s frames=%d; %s" % (name, rc, sent, (text.strip().splitlines() or [""])[-1][:300]))
-    case("navigator." + name, failure)
+    print("%s %s: rc=%s frames=%d; %s" % (who, name, rc, sent, (text.strip().splitlines() or [""])[-1][:300]))
+    case(who + "." + name, failure)
+
+
+for name, override, expected in bad_runs:
+    bad_run("navigator", navigator, good, name, override, expected)
 
 # Control: good parameters put command frames on the bus the listener watches.
 control = subprocess.Popen(navigator_args(good, "nav_control"), env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
@@ -255,5 +267,36 @@ elif "not resumed" not in text:
 elif "route_fingerprint 1\n" in journal_now or "completed 1" in journal_now:
     failure = "the old record was not replaced by the new job's: %s" % journal_now
 case("navigator.old_or_completed_journal_is_not_resumed", failure)
+
+# ---- 3. the ECU stub: bad parameters end it before it puts a frame on the bus -------------------
+ecu = find("tractor_coop_can", "ecu_stub")
+if ecu is None:
+    case("ecu_stub.build", "ecu_stub not built")
+else:
+    ecu_good = {"tractor_config": os.path.join(repo, "config", "tractors", "rt1.yaml"), "bus": bus}
+    for name, override, expected in [
+        # GNSS epochs fall on ECU cycles: 0.03 s does not divide rt1's gnss.period (0.1 s).
+        ("cycle_period_does_not_divide_gnss_period", {"cycle_period": 0.03}, "cycle_period"),
+        ("cycle_period_out_of_range", {"cycle_period": 0.5}, "cycle_period"),
+        ("command_timeout_not_positive", {"command_timeout": -1.0}, "command_timeout"),
+        ("unknown_driver", {"driver": "usb"}, "driver"),
+        ("missing_bus", {"bus": None}, "bus"),
+        ("tractor_config_does_not_exist", {"tractor_config": os.path.join(tmp, "no_such_tractor.yaml")},
+         "no_such_tractor.yaml"),
+        ("ecu_address_out_of_range", {"ecu_address": 300}, "ecu_address"),
+    ]:
+        bad_run("ecu_stub", ecu, ecu_good, name, override, expected)
+    # Control: the same good parameters put its frames on the bus.
+    control = subprocess.Popen(node_args(ecu, ecu_good, "ecu_control"), env=env, stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    procs.append(control)
+    seen = first_frame(control)
+    case("ecu_stub.control_good_parameters_send_frames",
+         None if seen else "no frame on %s from an ecu_stub with good parameters (exit %s)" % (bus, control.poll()))
+    control.send_signal(signal.SIGINT)
+    try:
+        control.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        control.kill()
 finish()
 PY

@@ -1,7 +1,10 @@
 # Turn speed 1.9 km/h (calibrated): RT1's adjacent 9-state turn then lasts about 53 s in closed
 # loop, cusps and dead time included (paper: 52.3 s). See docs/reproduction.md.
-# Paper, "Skip path turn simulation", skipping 1 path (Fig. 12, 13b, Table 1 second row):
-# turns over 8.8 m and 13.2 m, C->D forward. Paper: waits RT1 17.6 s, RT2 16.2 s; min zone distance 0.76 m.
+# Paper, "Skip path turn simulation" (Fig. 10-13, Table 1 rows "skip 1 path" and "skip 2 path"): its
+# one skip run, 6 paths in the Eq. 16 order 1 -> 4 -> 2 -> 5 -> 3 -> 6 (m = 5), always turning the
+# same way, alternately over 1 path (8.8 m) and over 2 paths (13.2 m), C->D forward. Table 1's two
+# rows are the two kinds of turn: over 1 path RT1 17.6 s, RT2 16.2 s (min robot / zone distance
+# 5.2 / 0.76 m); over 2 paths 12.4 s, 11.2 s (7.8 / 1.62 m). docs/reproduction.md splits ours so.
 name: skip1
 description: skip-1 pass order (nine-step turns, C->D forward), rectangle safety model
 mode: formation

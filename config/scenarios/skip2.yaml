@@ -1,9 +1,10 @@
 # Turn speed 1.9 km/h (calibrated): RT1's adjacent 9-state turn then lasts about 53 s in closed
 # loop, cusps and dead time included (paper: 52.3 s). See docs/reproduction.md.
-# Paper, skipping 2 paths (Fig. 11, 13a, Table 1 third row): turns over 13.2 m and 17.6 m,
-# C->D forward. 6 formation passes admit no skip-2 order (jumps >= 3 passes both ways need
-# Eq. 15: m n + 1 passes, m = 7), so this field has 8 (16 swaths).
-# Paper: waits RT1 12.4 s, RT2 11.2 s; min robot distance 7.8 m, min zone distance 1.62 m.
+# A wider skip order than the paper ran: every turn skips at least 2 paths (over 3 and 2 paths
+# alternately, 17.6 m and 13.2 m, C->D forward). 6 formation passes admit no such order (Eq. 15:
+# m n + 1 passes with m = 7), so this field has 8 (16 swaths). The paper's "skip 2 path" row of
+# Table 1 is the turns over 2 paths of its one skip run (skip1.yaml), not a run of this order.
+# Also the scenario of the ROS-graph agreement test (tractor_coop_sim/test/sim_agreement.test).
 name: skip2
 description: skip-2 pass order (nine-step turns, C->D forward), rectangle safety model
 mode: formation

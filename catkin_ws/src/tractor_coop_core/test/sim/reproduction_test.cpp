@@ -4,9 +4,12 @@
 // (scripts/reproduce) shows the same figures side by side.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <map>
 #include <string>
+#include <vector>
 
+#include "tractor_coop_core/planning/CoveragePlanner.hpp"
 #include "tractor_coop_core/sim/BatchSimulator.hpp"
 
 namespace tractor_coop {
@@ -17,8 +20,15 @@ const std::string kScenarios = std::string(TRACTOR_COOP_REPO_DIR) + "/config/sce
 class Reproduction : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    for (const char* name : {"adjacent_circle", "adjacent_rectangle", "skip1", "skip2", "spacing34", "field500"})
-      runs()[name] = runWithBaseline(ScenarioOptions::fromFile(kScenarios + "/" + name + ".yaml")).metrics;
+    for (const char* name : {"adjacent_circle", "adjacent_rectangle", "skip1", "skip2", "spacing34", "field500"}) {
+      const ScenarioOptions scenario = ScenarioOptions::fromFile(kScenarios + "/" + name + ".yaml");
+      runs()[name] = runWithBaseline(scenario).metrics;
+      orders()[name] = planFormation(scenario.field, scenario.plan).order.passes;
+    }
+  }
+  static std::map<std::string, std::vector<int>>& orders() {
+    static std::map<std::string, std::vector<int>> o;
+    return o;
   }
   static std::map<std::string, RunMetrics>& runs() {
     static std::map<std::string, RunMetrics> r;
@@ -26,9 +36,28 @@ class Reproduction : public ::testing::Test {
   }
   static const RunMetrics& run(const std::string& name) { return runs().at(name); }
   static double wait(const std::string& name, int tractor) { return run(name).tractors.at(tractor).mean_wait_per_turn; }
+  // Mean wait of `tractor` over the turns of scenario `name` that skip `skipped` passes (turn k
+  // goes from the k-th to the (k+1)-th pass of the order; a jump of j passes skips j - 1).
+  static double waitSkipping(const std::string& name, int tractor, int skipped) {
+    const std::vector<int>& order = orders().at(name);
+    const std::vector<double>& waits = run(name).tractors.at(tractor).wait_per_turn;
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t k = 0; k + 1 < order.size() && k < waits.size(); ++k) {
+      if (std::abs(order[k + 1] - order[k]) - 1 != skipped) continue;
+      sum += waits[k];
+      ++n;
+    }
+    EXPECT_GT(n, 0) << name << ": no turn skipping " << skipped << " passes";
+    return n > 0 ? sum / n : 0.0;
+  }
 };
 
-// Table 1 of the paper: mean wait per headland turn, s.
+// Table 1 of the paper: mean wait per headland turn, s. Its "skip 1 path" and "skip 2 path" rows
+// (labels skip1 / skip2 here) are the two kinds of turn of the paper's one skip run (Fig. 10:
+// "always turns left and skips 1 or 2 paths to enter the next path"; 6 paths, 1 -> 4 -> 2 -> 5 ->
+// 3 -> 6 by Eq. 16 with m = 5, the only skip order 6 paths admit): the skip1 scenario's turns, split
+// by the number of paths they skip (waitSkipping).
 struct PaperWaits {
   const char* scenario;
   double rt1;
@@ -88,20 +117,19 @@ TEST_F(Reproduction, DISABLED_CircleZoneDistanceNeverBelowZero) {
 TEST_F(Reproduction, OrderingsHold) {
   EXPECT_GT(wait("adjacent_circle", 0), wait("adjacent_rectangle", 0)) << "circle waits longer than rectangle (RT1)";
   EXPECT_GT(wait("adjacent_circle", 1), wait("adjacent_rectangle", 1)) << "circle waits longer than rectangle (RT2)";
-  EXPECT_LT(wait("skip1", 0), wait("adjacent_rectangle", 0)) << "skip 1 < adjacent (RT1)";
-  EXPECT_LT(wait("skip1", 1), wait("adjacent_rectangle", 1)) << "skip 1 < adjacent (RT2)";
+  EXPECT_LT(waitSkipping("skip1", 0, 1), wait("adjacent_rectangle", 0)) << "skip 1 < adjacent (RT1)";
+  EXPECT_LT(waitSkipping("skip1", 1, 1), wait("adjacent_rectangle", 1)) << "skip 1 < adjacent (RT2)";
   EXPECT_LT(run("adjacent_rectangle").efficiency_improvement, run("spacing34").efficiency_improvement)
       << "a longer spacing removes the waits";
   EXPECT_LT(run("adjacent_rectangle").efficiency_improvement, run("field500").efficiency_improvement)
       << "longer rows dilute the turns";
 }
 
-// Known gap: with RT1 on a fixed side (the only rule that keeps the paper's skip-1 turns forward for
-// both) the two tractors' turns are congruent loops whatever the jump, so RT1 waits alike in skip 1
-// and skip 2 (15.2 s against 15.4 s; RT2 13.7 > 11.2 s holds) (docs/reproduction.md).
-TEST_F(Reproduction, DISABLED_SkipTwoWaitsLessThanSkipOne) {
-  EXPECT_LT(wait("skip2", 0), wait("skip1", 0)) << "skip 2 < skip 1 (RT1)";
-  EXPECT_LT(wait("skip2", 1), wait("skip1", 1)) << "skip 2 < skip 1 (RT2)";
+TEST_F(Reproduction, SkipTwoWaitsLessThanSkipOne) {
+  for (int t : {0, 1}) {
+    SCOPED_TRACE(t == 0 ? "RT1" : "RT2");
+    EXPECT_LT(waitSkipping("skip1", t, 2), waitSkipping("skip1", t, 1)) << "turns over 2 paths < turns over 1 path";
+  }
 }
 
 void expectTable1(const std::string& scenario, double wait_rt1, double wait_rt2, double paper_rt1, double paper_rt2) {
@@ -118,13 +146,14 @@ TEST_F(Reproduction, AdjacentWaitsWithin25PercentOfTable1) {
   }
 }
 
-// Skip 1 and 2 with the paper's nine-step turn (C->D forward): 15.2 / 13.7 s and 15.4 / 11.2 s
-// against 17.6 / 16.2 and 12.4 / 11.2 s. RT1 in skip 2 is the tight one (+24 %).
+// The skip run with the paper's nine-step turn (C->D forward): 17.3 / 15.9 s over turns skipping 1
+// path, 13.8 / 12.2 s over those skipping 2, against 17.6 / 16.2 and 12.4 / 11.2 s.
 TEST_F(Reproduction, SkipWaitsWithin25PercentOfTable1) {
   for (const PaperWaits& p : kTable1) {
     const std::string name = p.scenario;
     if (name.rfind("skip", 0) != 0) continue;
-    expectTable1(name, wait(name, 0), wait(name, 1), p.rt1, p.rt2);
+    const int skipped = name == "skip1" ? 1 : 2;
+    expectTable1(name, waitSkipping("skip1", 0, skipped), waitSkipping("skip1", 1, skipped), p.rt1, p.rt2);
   }
 }
 

@@ -219,23 +219,28 @@ def bad_run(who, exe, good_params, name, override, expected):
     case(who + "." + name, failure)
 
 
+def control_run(who, exe, params, node_name):
+    """Good parameters: the node must put frames on the bus the listener watches."""
+    control = subprocess.Popen(node_args(exe, params, node_name), env=env, stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    procs.append(control)
+    seen = first_frame(control)
+    if seen:
+        print("%s control: first frame %s" % (who, seen.strip()))
+    case(who + ".control_good_parameters_send_frames",
+         None if seen else "no frame on %s from a %s with good parameters (exit %s)" % (bus, who, control.poll()))
+    control.send_signal(signal.SIGINT)
+    try:
+        control.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        control.kill()
+
+
 for name, override, expected in bad_runs:
     bad_run("navigator", navigator, good, name, override, expected)
 
 # Control: good parameters put command frames on the bus the listener watches.
-control = subprocess.Popen(navigator_args(good, "nav_control"), env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                           start_new_session=True)
-procs.append(control)
-seen = first_frame(control)
-if seen:
-    print("navigator control: first frame " + seen.strip())
-case("navigator.control_good_parameters_send_frames",
-     None if seen else "no frame on %s from a navigator with good parameters (exit %s)" % (bus, control.poll()))
-control.send_signal(signal.SIGINT)
-try:
-    control.wait(timeout=20)
-except subprocess.TimeoutExpired:
-    control.kill()
+control_run("navigator", navigator, good, "nav_control")
 
 # A journal of this tractor from another plan (or a completed job) must not block a new job: the
 # navigator logs why it does not resume, starts from the beginning (frames on the bus) and journals
@@ -286,17 +291,6 @@ else:
         ("ecu_address_out_of_range", {"ecu_address": 300}, "ecu_address"),
     ]:
         bad_run("ecu_stub", ecu, ecu_good, name, override, expected)
-    # Control: the same good parameters put its frames on the bus.
-    control = subprocess.Popen(node_args(ecu, ecu_good, "ecu_control"), env=env, stdout=subprocess.PIPE,
-                               stderr=subprocess.STDOUT, text=True, start_new_session=True)
-    procs.append(control)
-    seen = first_frame(control)
-    case("ecu_stub.control_good_parameters_send_frames",
-         None if seen else "no frame on %s from an ecu_stub with good parameters (exit %s)" % (bus, control.poll()))
-    control.send_signal(signal.SIGINT)
-    try:
-        control.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        control.kill()
+    control_run("ecu_stub", ecu, ecu_good, "ecu_control")
 finish()
 PY

@@ -43,6 +43,23 @@ class ArcExtrapolator {
   double sin_yaw_;
 };
 
+// Smallest zone distance over the horizon between RT1 driving on (observed and intended speeds
+// `v1`, capped at its planned stop) and RT2 rolling to rest (rest_distance), from `zone` now.
+double reverseLegZoneDistance(SafetyModel model, double horizon, double zone, const ArcExtrapolator& ahead1,
+                              const TractorFootprint& fp1, const double (&v1)[2], const ArcExtrapolator& ahead2,
+                              const TractorFootprint& fp2, const TractorObservation& rt2) {
+  const int n1 = v1[1] == v1[0] ? 1 : 2;
+  constexpr int kSamples = 4;  // as the zone prediction
+  for (int i = 1; i <= kSamples; ++i) {
+    const double t = horizon * i / kSamples;
+    // RT2 rolls on in its direction of motion until it has covered its rest distance.
+    const double s2 = std::min(std::abs(rt2.speed) * t, rt2.rest_distance);
+    const Pose2 p2 = ahead2.at(std::copysign(s2, rt2.speed), 1.0);
+    for (int a = 0; a < n1; ++a) zone = std::min(zone, zoneDistance(model, ahead1.at(v1[a], t), fp1, p2, fp2));
+  }
+  return zone;
+}
+
 // Fixed-precision text for wait reasons (3 decimals, as std::fixed with precision 3); snprintf
 // instead of a stream because the reasons are built every cycle a tractor is held.
 std::string fmt(double v) {
@@ -107,22 +124,6 @@ TurningCooperation::TurningCooperation(const CooperationOptions& options, const 
   options_.validate("cooperation");
   fp1_.validate("rt1.footprint");
   fp2_.validate("rt2.footprint");
-}
-
-double TurningCooperation::reverseLegZoneDistance(const TractorObservation& rt1, const TractorObservation& rt2,
-                                                  const double (&v1)[2]) const {
-  const ArcExtrapolator ahead1(rt1), ahead2(rt2);
-  const int n1 = v1[1] == v1[0] ? 1 : 2;
-  double d = zoneDistance(options_.model, rt1.pose, fp1_, rt2.pose, fp2_);
-  constexpr int kSamples = 4;  // as the zone prediction
-  for (int i = 1; i <= kSamples; ++i) {
-    const double t = options_.prediction_horizon * i / kSamples;
-    // RT2 rolls on in its direction of motion until it has covered its rest distance.
-    const double s2 = std::min(std::abs(rt2.speed) * t, rt2.rest_distance);
-    const Pose2 p2 = ahead2.at(std::copysign(s2, rt2.speed), 1.0);
-    for (int a = 0; a < n1; ++a) d = std::min(d, zoneDistance(options_.model, ahead1.at(v1[a], t), fp1_, p2, fp2_));
-  }
-  return d;
 }
 
 CooperationOutput TurningCooperation::step(double dt, const TractorObservation& rt1, const TractorObservation& rt2) {
@@ -263,7 +264,10 @@ CooperationOutput TurningCooperation::step(double dt, const TractorObservation& 
     // go: counting its intended speed made RT1 abandon every adjacent reverse leg, although the
     // whole leg leaves 0.61 m there (docs/cooperation.md). Unknown rest distance: the prediction.
     if (rt1.turn_state == 7 && rt2_was_stopped_ && skip_issued_for_pass_ != rt1.pass_index &&
-        (std::isfinite(rt2.rest_distance) ? reverseLegZoneDistance(rt1, rt2, v1) < limit : zone_too_close)) {
+        (std::isfinite(rt2.rest_distance)
+             ? reverseLegZoneDistance(options_.model, options_.prediction_horizon, st.zone_distance, ahead1, fp1_, v1,
+                                      ahead2, fp2_, rt2) < limit
+             : zone_too_close)) {
       out.rt1.skip_turn_step = true;
       st.skip_issued = true;
       skip_issued_for_pass_ = rt1.pass_index;

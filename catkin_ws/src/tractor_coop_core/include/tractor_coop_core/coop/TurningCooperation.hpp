@@ -106,10 +106,6 @@ class TurningCooperation {
   const FormationController& formation() const { return formation_; }
 
  private:
-  /// Smallest zone distance over the prediction horizon between RT1 driving on (observed and
-  /// intended speeds `v1`, capped at its planned stop) and RT2 rolling to rest (rest_distance).
-  double reverseLegZoneDistance(const TractorObservation& rt1, const TractorObservation& rt2,
-                                const double (&v1)[2]) const;
   CooperationOptions options_;
   TractorFootprint fp1_;
   TractorFootprint fp2_;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Config validation at start-up (issue 9). Two parts, one JUnit file ($1):
+# Config validation at start-up. Two parts, one JUnit file ($1):
 #  1. config_validation_test (test/config_validation_test.cpp, built by tractor_coop_gnss): the
 #     table of bad configurations, each loaded as the nodes load it, each failing with an error
 #     naming the parameter.

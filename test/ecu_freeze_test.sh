@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fault test (issue 9): ECU command timeout in the full two-tractor stack (launch/sim_pair.launch,
+# Fault test: ECU command timeout in the full two-tractor stack (launch/sim_pair.launch,
 # test_short_pair job, lock-step sim clock, one host). RT1's navigator is frozen with SIGSTOP 40 %
 # into its first pass. Asserts: the sim clock goes on without it after ~silence_timeout (5 s wall;
 # sim_clock says so on rosout); RT1's ECU declares the commands lost 0.3 s (+ one 0.05 s ECU cycle)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Emergency stop in the full two-tractor stack (issue 9; docs/faults.md), on the short job
+# Emergency stop in the full two-tractor stack (docs/faults.md), on the short job
 # config/scenarios/test_short_pair.yaml through launch/sim_pair.launch (scripts/lib/fault_harness.py):
 #  - before: /diagnostics carries CAN (both navigators), ECU (both stubs), link (client and the
 #    server's side) and cooperation, all OK;

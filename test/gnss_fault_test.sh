@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fault test (issue 9): GNSS degraded in the full two-tractor stack (launch/sim_pair.launch,
+# Fault test: GNSS degraded in the full two-tractor stack (launch/sim_pair.launch,
 # test_short_pair job, lock-step sim clock, one host) with the field's pose path:
 # gnss_receiver:=true puts the simulated receiver (tractor_coop_gnss gnss_sim: NavSatFix + Imu
 # around config/field/datum.yaml) and gnss_input between each ECU and its navigator.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fault test (issue 9): a navigator killed with SIGKILL mid-pass in the full two-tractor stack
+# Fault test: a navigator killed with SIGKILL mid-pass in the full two-tractor stack
 # (launch/sim_pair.launch, test_short_pair job, lock-step sim clock, one host), respawned by
 # roslaunch (navigator_respawn:=true) and resuming from its durable progress journal
 # (journal_dir: <dir>/rtN.journal). RT2's navigator is killed 40 % into its first pass. Asserts:

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fault test (issue 9): the navigator killed with SIGKILL mid-pass and respawned by roslaunch
+# Fault test: the navigator killed with SIGKILL mid-pass and respawned by roslaunch
 # resumes from its durable progress journal on the right pass and position. One tractor (rt1) on
 # wall time: the stub ECU (plant + GNSS) on a loopback CAN bus and the navigator (respawn="true",
 # ~journal_file). A short job: pass (20 m), reversing U-turn, pass. The navigator is killed 40 %

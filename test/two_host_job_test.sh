@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fault test (issue 9): link loss and return during a headland turn, two tractor computers, full
+# Fault test: link loss and return during a headland turn, two tractor computers, full
 # stack. Network namespaces tcoop_job1 (RT1) and tcoop_job2 (RT2) joined by a veth pair
 # (scripts/lib/netns.sh), a ROS master in each, and in each one tractor's half of the stack on its own
 # lock-step sim clock at the same fixed rate (launch/sim_host_rt1.launch: stub ECU, navigator,

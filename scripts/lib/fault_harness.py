@@ -1,4 +1,4 @@
-"""Shared harness of the fault system tests (test/*_test.sh, issue 9; docs/faults.md).
+"""Shared harness of the fault system tests (test/*_test.sh; docs/faults.md).
 
 Runs the full two-tractor stack on one host (launch/sim_pair.launch on its own roscore, a free
 master port, unique CAN bus names, LCM port and out dir, no bag), records what the tests need

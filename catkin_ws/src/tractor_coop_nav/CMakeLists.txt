@@ -17,7 +17,7 @@ catkin_package(
 )
 
 # The navigator logic without ROS (tested with a loopback bus, no roscore).
-add_library(${PROJECT_NAME} src/EmergencyStopLatch.cpp src/Navigator.cpp)
+add_library(${PROJECT_NAME} src/EmergencyStopLatch.cpp src/Navigator.cpp src/SpeedSourceSelector.cpp)
 target_link_libraries(${PROJECT_NAME} ${catkin_LIBRARIES})
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)
 

@@ -93,6 +93,9 @@ NodeOptions readOptions(const ros::NodeHandle& pnh) {
   o.ecu.navigator_address = readAddress(pnh, "navigator_address", can::kNavigatorAddress);
   o.ecu.command_timeout = tractor_coop::requirePositive(pnh.resolveName("command_timeout"),
                                                         optionalParam<double>(pnh, "command_timeout", 0.3));
+  o.ecu.send_machine_selected_speed = optionalParam<bool>(pnh, "send_machine_selected_speed", o.ecu.send_machine_selected_speed);
+  o.ecu.send_ground_based_speed = optionalParam<bool>(pnh, "send_ground_based_speed", o.ecu.send_ground_based_speed);
+  o.ecu.send_wheel_based_speed = optionalParam<bool>(pnh, "send_wheel_based_speed", o.ecu.send_wheel_based_speed);
   o.ecu.validate(pnh.resolveName(""));
   o.frame_id = optionalParam<std::string>(pnh, "frame_id", "map");
   o.candump_log = optionalParam<std::string>(pnh, "candump_log", "");
@@ -223,8 +226,7 @@ class EcuStubNode {
       stat.add("command age s", age);
       stat.add("command timeout s", options_.ecu.command_timeout);
       stat.add("command timeouts", command_timeouts_);
-      stat.add("frames accepted", ecu_->counters().accepted);
-      stat.add("frames rejected", ecu_->counters().totalRejected());
+      for (const auto& [name, count] : ecu_->counters().diagnosticRows()) stat.add(name, count);
       stat.add("emergency stop", ecu_->emergencyStopped() ? "engaged" : "released");
     });
   }

@@ -19,6 +19,11 @@ void EcuStubOptions::validate(const std::string& name) const {
   if (ecu_address == navigator_address) {
     failInput(name + ".navigator_address", std::to_string(navigator_address), "must differ from ecu_address");
   }
+  if (!send_machine_selected_speed && !send_ground_based_speed && !send_wheel_based_speed) {
+    failInput(name + ".send_wheel_based_speed", "false",
+              "at least one speed report (machine selected, ground-based, wheel-based) must be sent: the navigator's "
+              "speed comes from them");
+  }
 }
 
 namespace {
@@ -27,7 +32,7 @@ DecoderOptions decoderOptions(const EcuStubOptions& o) {
   DecoderOptions d;
   d.own_address = o.ecu_address;
   d.accepted_sources = {o.navigator_address};
-  d.any_source_pgns = {kPgnStopAllImplementOperations};  // any stop switch on the bus counts
+  d.any_source_pgns = {StopAllImplementOperations::kPgn};  // any stop switch on the bus counts
   return d;
 }
 }  // namespace
@@ -67,6 +72,7 @@ void EcuStub::apply(const IsoMessage& message, std::uint8_t source, double now) 
     last_guidance_ = now;
   } else if (const auto* s = std::get_if<MachineSelectedSpeedCommand>(&message)) {
     const double magnitude = std::min({s->speed_setpoint, s->speed_limit, plant_.params().max_speed});
+    speed_limited_ = std::min(s->speed_setpoint, s->speed_limit) > plant_.params().max_speed;
     if (s->direction == MachineDirection::kForward) {
       speed_cmd_ = magnitude;
     } else if (s->direction == MachineDirection::kReverse) {
@@ -148,24 +154,51 @@ void EcuStub::sendStatus() {
   const double max_k = plant_.params().maxPlantCurvature();
   // ISO sign: + = right. A left command beyond the limit means only "higher" (more right) values act.
   if (curvature_cmd_ > max_k) {
-    info.limit_status = GuidanceLimitStatus::kLimitedLow;
+    info.limit_status = LimitStatus::kLimitedLow;
   } else if (curvature_cmd_ < -max_k) {
-    info.limit_status = GuidanceLimitStatus::kLimitedHigh;
+    info.limit_status = LimitStatus::kLimitedHigh;
   } else {
-    info.limit_status = GuidanceLimitStatus::kNotLimited;
+    info.limit_status = LimitStatus::kNotLimited;
   }
   info.exit_reason_code = 0x3F;
   info.remote_engage_switch = BitState::kNotAvailable;
   send(info);
 
-  WheelBasedSpeedDistance wheel;
-  wheel.speed = std::min(std::abs(plant_.speed()), 64.255);
-  wheel.distance = std::fmod(plant_.odometer(), kMaxValid32 * 0.001);  // J1939 distance wraps
-  wheel.direction = reverse_ ? MachineDirection::kReverse : MachineDirection::kForward;
-  wheel.key_switch = functions_.engine_stop == BitState::kOn ? BitState::kOff : BitState::kOn;
-  wheel.implement_start_stop = BitState::kNotAvailable;
-  wheel.operator_direction_reversed = BitState::kOff;
-  send(wheel);
+  // The three speed reports carry the same plant speed and odometer at the same resolution; the
+  // Machine Selected Speed goes first, right after Machine Info.
+  SpeedDistance measured;
+  measured.speed = std::min(std::abs(plant_.speed()), kMaxSpeed);
+  measured.distance = std::fmod(plant_.odometer(), kMaxDistance);  // J1939 distance wraps
+  measured.direction = reverse_ ? MachineDirection::kReverse : MachineDirection::kForward;
+  if (options_.send_machine_selected_speed) {
+    MachineSelectedSpeed selected;
+    static_cast<SpeedDistance&>(selected) = measured;
+    selected.source = options_.send_ground_based_speed ? SpeedSource::kGroundBased : SpeedSource::kWheelBased;
+    // Exit reason: 5 "remote command timeout" while the commands are lost, 0 "all clear" while
+    // driving on them, n/a for the other holds (no ISO code says e-stop, brake or engine stop).
+    selected.exit_reason_code = lost_ ? 5 : (holding_ ? 0x3F : 0);
+    if (holding_) {
+      selected.limit_status = LimitStatus::kOperatorLimited;  // the request cannot be implemented
+    } else if (speed_limited_) {
+      selected.limit_status = LimitStatus::kLimitedHigh;
+    } else {
+      selected.limit_status = LimitStatus::kNotLimited;
+    }
+    send(selected);
+  }
+  if (options_.send_wheel_based_speed) {
+    WheelBasedSpeedDistance wheel;
+    static_cast<SpeedDistance&>(wheel) = measured;
+    wheel.key_switch = functions_.engine_stop == BitState::kOn ? BitState::kOff : BitState::kOn;
+    wheel.implement_start_stop = BitState::kNotAvailable;
+    wheel.operator_direction_reversed = BitState::kOff;
+    send(wheel);
+  }
+  if (options_.send_ground_based_speed) {
+    GroundBasedSpeedDistance ground;
+    static_cast<SpeedDistance&>(ground) = measured;
+    send(ground);
+  }
 
   TractorFunctionStatus status;
   static_cast<TractorFunctions&>(status) = functions_;

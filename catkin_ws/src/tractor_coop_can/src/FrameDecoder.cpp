@@ -23,14 +23,6 @@ DecodeResult reject(RejectReason reason, std::string detail) {
   return r;
 }
 
-template <class T>
-DecodeResult finish(const J1939Id& id, const std::optional<T>& message, const std::string& problem, std::uint32_t pgn) {
-  if (!message) return reject(RejectReason::kOutOfRange, pgnName(pgn) + ": " + problem);
-  DecodeResult r;
-  r.frame = DecodedFrame{id, IsoMessage{*message}};
-  return r;
-}
-
 }  // namespace
 
 const char* rejectReasonName(RejectReason reason) {
@@ -43,6 +35,14 @@ const char* rejectReasonName(RejectReason reason) {
     case RejectReason::kUnexpectedSource: return "unexpected_source";
   }
   return "unknown";
+}
+
+std::vector<std::pair<std::string, std::uint64_t>> DecodeCounters::diagnosticRows() const {
+  std::vector<std::pair<std::string, std::uint64_t>> rows{{"frames accepted", accepted}, {"frames rejected", totalRejected()}};
+  for (std::size_t i = 0; i < kRejectReasonCount; ++i) {
+    rows.emplace_back(std::string("frames rejected ") + rejectReasonName(static_cast<RejectReason>(i)), rejected[i]);
+  }
+  return rows;
 }
 
 std::uint64_t DecodeCounters::totalRejected() const {
@@ -60,13 +60,11 @@ DecodeResult decodeFrame(const can_frame& frame, const DecoderOptions& options) 
   if (!id) return reject(RejectReason::kBadId, "EDP bit set in " + text);
 
   const std::uint32_t pgn = id->pgn;
-  const bool known = pgn == kPgnGuidanceSystemCommand || pgn == kPgnGuidanceMachineInfo ||
-                     pgn == kPgnMachineSelectedSpeedCmd || pgn == kPgnWheelBasedSpeedDistance ||
-                     pgn == kPgnTractorFunctionCommand || pgn == kPgnTractorFunctionStatus ||
-                     pgn == kPgnStopAllImplementOperations;
-  if (!known) return reject(RejectReason::kUnknownPgn, pgnName(pgn) + " in " + text);
-  if (frame.can_dlc != 8) {
-    return reject(RejectReason::kBadDlc, pgnName(pgn) + " with DLC " + std::to_string(frame.can_dlc) + " (must be 8) in " + text);
+  const std::optional<std::uint8_t> length = pgnLength(pgn);  // nullopt: no registered type carries it
+  if (!length) return reject(RejectReason::kUnknownPgn, pgnName(pgn) + " in " + text);
+  if (frame.can_dlc != *length) {
+    return reject(RejectReason::kBadDlc, pgnName(pgn) + " with DLC " + std::to_string(frame.can_dlc) + " (must be " +
+                                             std::to_string(*length) + ") in " + text);
   }
   if (isPdu1(pgn) && options.own_address != kGlobalAddress && id->destination != kGlobalAddress &&
       id->destination != options.own_address) {
@@ -78,18 +76,14 @@ DecodeResult decodeFrame(const can_frame& frame, const DecoderOptions& options) 
   }
 
   Payload p;
-  std::memcpy(p.data(), frame.data, p.size());
+  p.fill(0xFF);
+  std::memcpy(p.data(), frame.data, *length);
   std::string problem;
-  switch (pgn) {
-    case kPgnGuidanceSystemCommand: return finish(*id, decodeGuidanceSystemCommand(p, &problem), problem, pgn);
-    case kPgnGuidanceMachineInfo: return finish(*id, decodeGuidanceMachineInfo(p, &problem), problem, pgn);
-    case kPgnMachineSelectedSpeedCmd: return finish(*id, decodeMachineSelectedSpeedCommand(p, &problem), problem, pgn);
-    case kPgnWheelBasedSpeedDistance: return finish(*id, decodeWheelBasedSpeedDistance(p, &problem), problem, pgn);
-    case kPgnTractorFunctionCommand: return finish(*id, decodeTractorFunctionCommand(p, &problem), problem, pgn);
-    case kPgnStopAllImplementOperations:
-      return finish(*id, decodeStopAllImplementOperations(p, &problem), problem, pgn);
-    default: return finish(*id, decodeTractorFunctionStatus(p, &problem), problem, pgn);
-  }
+  std::optional<IsoMessage> message = decodePayload(pgn, p, &problem);
+  if (!message) return reject(RejectReason::kOutOfRange, pgnName(pgn) + ": " + problem + " in " + text);
+  DecodeResult r;
+  r.frame = DecodedFrame{*id, std::move(*message)};
+  return r;
 }
 
 DecodeResult FrameDecoder::decode(const can_frame& frame) {

@@ -67,9 +67,39 @@ bool setProblem(std::string* problem, const std::string& text) {
 }
 
 bool validLimitStatus(std::uint8_t v) { return v <= 3 || v == 6 || v == 7; }
+bool validSpeedSource(std::uint8_t v) { return v <= 4 || v == 7; }
 
-Payload encodeFunctions(const char* msg, const TractorFunctions& m) {
-  const std::string n = msg;
+std::uint8_t limitStatus(const std::string& name, LimitStatus s) {
+  if (!validLimitStatus(u8(s))) failInput(name, std::to_string(u8(s)), "4 and 5 are reserved, valid: 0..3, 6, 7");
+  return u8(s);
+}
+
+// Bytes 0-5 and the direction bits of the three speed reports (SpeedDistance).
+void encodeSpeedDistance(Payload& p, const std::string& n, const SpeedDistance& m) {
+  put16(p, 0, static_cast<std::uint16_t>(scaleUnsigned(n + ".speed", m.speed, 0.001, kMaxValid16)));
+  put32(p, 2, scaleUnsigned(n + ".distance", m.distance, 0.001, kMaxValid32));
+  bits2(n + ".direction", u8(m.direction));
+}
+
+bool decodeSpeedDistance(const Payload& p, SpeedDistance& m, std::string* problem) {
+  const std::uint16_t speed = get16(p, 0);
+  const std::uint32_t distance = get32(p, 2);
+  if (speed > kMaxValid16) return setProblem(problem, "speed raw " + hex(speed) + " is a J1939 error/not-available code");
+  if (distance > kMaxValid32) {
+    return setProblem(problem, "distance raw " + hex(distance) + " is a J1939 error/not-available code");
+  }
+  m.speed = speed * 0.001;
+  m.distance = distance * 0.001;
+  m.direction = static_cast<MachineDirection>(p[7] & 0x3);
+  return true;
+}
+
+template <class T>
+std::optional<T> decodedOr(bool ok, const T& m) {
+  return ok ? std::optional<T>(m) : std::nullopt;
+}
+
+Payload encodeFunctions(const std::string& n, const TractorFunctions& m) {
   Payload p = filled();
   p[0] = static_cast<std::uint8_t>(bits2(n + ".shuttle", u8(m.shuttle)) | (bits2(n + ".pto", u8(m.pto)) << 2) |
                                    (bits2(n + ".engine_stop", u8(m.engine_stop)) << 4) |
@@ -135,14 +165,15 @@ double fromIsoCurvatureRaw(std::uint16_t raw) {
   return -iso_km / 1000.0;
 }
 
-Payload encodePayload(const GuidanceSystemCommand& m) {
+Payload GuidanceSystemCommand::encode() const {
+  const std::string n = kName;
   Payload p = filled();
-  put16(p, 0, toIsoCurvatureRaw("GuidanceSystemCommand.curvature", m.curvature));
-  p[2] = static_cast<std::uint8_t>(0xFC | bits2("GuidanceSystemCommand.status", u8(m.status)));
+  put16(p, 0, toIsoCurvatureRaw(n + ".curvature", curvature));
+  p[2] = static_cast<std::uint8_t>(0xFC | bits2(n + ".status", u8(status)));
   return p;
 }
 
-std::optional<GuidanceSystemCommand> decodeGuidanceSystemCommand(const Payload& p, std::string* problem) {
+std::optional<GuidanceSystemCommand> GuidanceSystemCommand::decode(const Payload& p, std::string* problem) {
   const std::uint16_t raw = get16(p, 0);
   if (raw > kMaxValid16) {
     setProblem(problem, "curvature raw " + hex(raw) + " is a J1939 error/not-available code");
@@ -154,24 +185,21 @@ std::optional<GuidanceSystemCommand> decodeGuidanceSystemCommand(const Payload& 
   return m;
 }
 
-Payload encodePayload(const GuidanceMachineInfo& m) {
-  const std::string n = "GuidanceMachineInfo";
+Payload GuidanceMachineInfo::encode() const {
+  const std::string n = kName;
   Payload p = filled();
-  put16(p, 0, toIsoCurvatureRaw(n + ".estimated_curvature", m.estimated_curvature));
-  p[2] = static_cast<std::uint8_t>(bits2(n + ".mechanical_system_lockout", u8(m.mechanical_system_lockout)) |
-                                   (bits2(n + ".steering_readiness", u8(m.steering_readiness)) << 2) |
-                                   (bits2(n + ".steering_input_position", u8(m.steering_input_position)) << 4) |
-                                   (bits2(n + ".request_reset_command_status", u8(m.request_reset_command_status)) << 6));
-  if (!validLimitStatus(u8(m.limit_status))) {
-    failInput(n + ".limit_status", std::to_string(u8(m.limit_status)), "4 and 5 are reserved, valid: 0..3, 6, 7");
-  }
-  p[3] = static_cast<std::uint8_t>((u8(m.limit_status) << 5) | 0x1F);
-  if (m.exit_reason_code > 0x3F) failInput(n + ".exit_reason_code", std::to_string(m.exit_reason_code), "6 bits: 0..63");
-  p[4] = static_cast<std::uint8_t>(m.exit_reason_code | (bits2(n + ".remote_engage_switch", u8(m.remote_engage_switch)) << 6));
+  put16(p, 0, toIsoCurvatureRaw(n + ".estimated_curvature", estimated_curvature));
+  p[2] = static_cast<std::uint8_t>(bits2(n + ".mechanical_system_lockout", u8(mechanical_system_lockout)) |
+                                   (bits2(n + ".steering_readiness", u8(steering_readiness)) << 2) |
+                                   (bits2(n + ".steering_input_position", u8(steering_input_position)) << 4) |
+                                   (bits2(n + ".request_reset_command_status", u8(request_reset_command_status)) << 6));
+  p[3] = static_cast<std::uint8_t>((limitStatus(n + ".limit_status", limit_status) << 5) | 0x1F);
+  if (exit_reason_code > 0x3F) failInput(n + ".exit_reason_code", std::to_string(exit_reason_code), "6 bits: 0..63");
+  p[4] = static_cast<std::uint8_t>(exit_reason_code | (bits2(n + ".remote_engage_switch", u8(remote_engage_switch)) << 6));
   return p;
 }
 
-std::optional<GuidanceMachineInfo> decodeGuidanceMachineInfo(const Payload& p, std::string* problem) {
+std::optional<GuidanceMachineInfo> GuidanceMachineInfo::decode(const Payload& p, std::string* problem) {
   const std::uint16_t raw = get16(p, 0);
   if (raw > kMaxValid16) {
     setProblem(problem, "estimated curvature raw " + hex(raw) + " is a J1939 error/not-available code");
@@ -188,22 +216,22 @@ std::optional<GuidanceMachineInfo> decodeGuidanceMachineInfo(const Payload& p, s
   m.steering_readiness = static_cast<BitState>((p[2] >> 2) & 0x3);
   m.steering_input_position = static_cast<BitState>((p[2] >> 4) & 0x3);
   m.request_reset_command_status = static_cast<BitState>((p[2] >> 6) & 0x3);
-  m.limit_status = static_cast<GuidanceLimitStatus>(limit);
+  m.limit_status = static_cast<LimitStatus>(limit);
   m.exit_reason_code = p[4] & 0x3F;
   m.remote_engage_switch = static_cast<BitState>((p[4] >> 6) & 0x3);
   return m;
 }
 
-Payload encodePayload(const MachineSelectedSpeedCommand& m) {
-  const std::string n = "MachineSelectedSpeedCommand";
+Payload MachineSelectedSpeedCommand::encode() const {
+  const std::string n = kName;
   Payload p = filled();
-  put16(p, 0, static_cast<std::uint16_t>(scaleUnsigned(n + ".speed_setpoint", m.speed_setpoint, 0.001, kMaxValid16)));
-  put16(p, 2, static_cast<std::uint16_t>(scaleUnsigned(n + ".speed_limit", m.speed_limit, 0.001, kMaxValid16)));
-  p[7] = static_cast<std::uint8_t>(0xFC | bits2(n + ".direction", u8(m.direction)));
+  put16(p, 0, static_cast<std::uint16_t>(scaleUnsigned(n + ".speed_setpoint", speed_setpoint, 0.001, kMaxValid16)));
+  put16(p, 2, static_cast<std::uint16_t>(scaleUnsigned(n + ".speed_limit", speed_limit, 0.001, kMaxValid16)));
+  p[7] = static_cast<std::uint8_t>(0xFC | bits2(n + ".direction", u8(direction)));
   return p;
 }
 
-std::optional<MachineSelectedSpeedCommand> decodeMachineSelectedSpeedCommand(const Payload& p, std::string* problem) {
+std::optional<MachineSelectedSpeedCommand> MachineSelectedSpeedCommand::decode(const Payload& p, std::string* problem) {
   const std::uint16_t setpoint = get16(p, 0);
   const std::uint16_t limit = get16(p, 2);
   if (setpoint > kMaxValid16) {
@@ -221,63 +249,92 @@ std::optional<MachineSelectedSpeedCommand> decodeMachineSelectedSpeedCommand(con
   return m;
 }
 
-Payload encodePayload(const WheelBasedSpeedDistance& m) {
-  const std::string n = "WheelBasedSpeedDistance";
+Payload MachineSelectedSpeed::encode() const {
+  const std::string n = kName;
   Payload p = filled();
-  put16(p, 0, static_cast<std::uint16_t>(scaleUnsigned(n + ".speed", m.speed, 0.001, kMaxValid16)));
-  put32(p, 2, scaleUnsigned(n + ".distance", m.distance, 0.001, kMaxValid32));
-  p[6] = m.max_time_of_tractor_power_min;
-  p[7] = static_cast<std::uint8_t>(bits2(n + ".direction", u8(m.direction)) | (bits2(n + ".key_switch", u8(m.key_switch)) << 2) |
-                                   (bits2(n + ".implement_start_stop", u8(m.implement_start_stop)) << 4) |
-                                   (bits2(n + ".operator_direction_reversed", u8(m.operator_direction_reversed)) << 6));
+  encodeSpeedDistance(p, n, *this);
+  if (exit_reason_code > 0x3F) failInput(n + ".exit_reason_code", std::to_string(exit_reason_code), "6 bits: 0..63");
+  p[6] = static_cast<std::uint8_t>(0xC0 | exit_reason_code);  // bits 6-7 reserved
+  if (!validSpeedSource(u8(source))) {
+    failInput(n + ".source", std::to_string(u8(source)), "5 and 6 are reserved, valid: 0..4, 7");
+  }
+  p[7] = static_cast<std::uint8_t>(u8(direction) | (u8(source) << 2) | (limitStatus(n + ".limit_status", limit_status) << 5));
   return p;
 }
 
-std::optional<WheelBasedSpeedDistance> decodeWheelBasedSpeedDistance(const Payload& p, std::string* problem) {
-  const std::uint16_t speed = get16(p, 0);
-  const std::uint32_t distance = get32(p, 2);
-  if (speed > kMaxValid16) {
-    setProblem(problem, "wheel-based speed raw " + hex(speed) + " is a J1939 error/not-available code");
+std::optional<MachineSelectedSpeed> MachineSelectedSpeed::decode(const Payload& p, std::string* problem) {
+  MachineSelectedSpeed m;
+  if (!decodeSpeedDistance(p, m, problem)) return std::nullopt;
+  const std::uint8_t source = (p[7] >> 2) & 0x7;
+  const std::uint8_t limit = p[7] >> 5;
+  if (!validSpeedSource(source)) {
+    setProblem(problem, "speed source " + std::to_string(source) + " is reserved");
     return std::nullopt;
   }
-  if (distance > kMaxValid32) {
-    setProblem(problem, "wheel-based distance raw " + hex(distance) + " is a J1939 error/not-available code");
+  if (!validLimitStatus(limit)) {
+    setProblem(problem, "limit status " + std::to_string(limit) + " is reserved");
     return std::nullopt;
   }
+  m.exit_reason_code = p[6] & 0x3F;
+  m.source = static_cast<SpeedSource>(source);
+  m.limit_status = static_cast<LimitStatus>(limit);
+  return m;
+}
+
+Payload GroundBasedSpeedDistance::encode() const {
+  Payload p = filled();  // byte 6 reserved
+  encodeSpeedDistance(p, kName, *this);
+  p[7] = static_cast<std::uint8_t>(0xFC | u8(direction));
+  return p;
+}
+
+std::optional<GroundBasedSpeedDistance> GroundBasedSpeedDistance::decode(const Payload& p, std::string* problem) {
+  GroundBasedSpeedDistance m;
+  return decodedOr(decodeSpeedDistance(p, m, problem), m);
+}
+
+Payload WheelBasedSpeedDistance::encode() const {
+  const std::string n = kName;
+  Payload p = filled();
+  encodeSpeedDistance(p, n, *this);
+  p[6] = max_time_of_tractor_power_min;
+  p[7] = static_cast<std::uint8_t>(u8(direction) | (bits2(n + ".key_switch", u8(key_switch)) << 2) |
+                                   (bits2(n + ".implement_start_stop", u8(implement_start_stop)) << 4) |
+                                   (bits2(n + ".operator_direction_reversed", u8(operator_direction_reversed)) << 6));
+  return p;
+}
+
+std::optional<WheelBasedSpeedDistance> WheelBasedSpeedDistance::decode(const Payload& p, std::string* problem) {
   WheelBasedSpeedDistance m;
-  m.speed = speed * 0.001;
-  m.distance = distance * 0.001;
+  if (!decodeSpeedDistance(p, m, problem)) return std::nullopt;
   m.max_time_of_tractor_power_min = p[6];
-  m.direction = static_cast<MachineDirection>(p[7] & 0x3);
   m.key_switch = static_cast<BitState>((p[7] >> 2) & 0x3);
   m.implement_start_stop = static_cast<BitState>((p[7] >> 4) & 0x3);
   m.operator_direction_reversed = static_cast<BitState>((p[7] >> 6) & 0x3);
   return m;
 }
 
-Payload encodePayload(const TractorFunctionCommand& m) { return encodeFunctions("TractorFunctionCommand", m); }
-Payload encodePayload(const TractorFunctionStatus& m) { return encodeFunctions("TractorFunctionStatus", m); }
+Payload TractorFunctionCommand::encode() const { return encodeFunctions(kName, *this); }
+Payload TractorFunctionStatus::encode() const { return encodeFunctions(kName, *this); }
 
-std::optional<TractorFunctionCommand> decodeTractorFunctionCommand(const Payload& p, std::string* problem) {
+std::optional<TractorFunctionCommand> TractorFunctionCommand::decode(const Payload& p, std::string* problem) {
   TractorFunctionCommand m;
-  if (!decodeFunctions(p, m, problem)) return std::nullopt;
-  return m;
+  return decodedOr(decodeFunctions(p, m, problem), m);
 }
 
-std::optional<TractorFunctionStatus> decodeTractorFunctionStatus(const Payload& p, std::string* problem) {
+std::optional<TractorFunctionStatus> TractorFunctionStatus::decode(const Payload& p, std::string* problem) {
   TractorFunctionStatus m;
-  if (!decodeFunctions(p, m, problem)) return std::nullopt;
-  return m;
+  return decodedOr(decodeFunctions(p, m, problem), m);
 }
 
-Payload encodePayload(const StopAllImplementOperations& m) {
+Payload StopAllImplementOperations::encode() const {
   Payload p = filled();  // bytes 0-5 reserved
-  p[6] = m.transition_count;
-  p[7] = static_cast<std::uint8_t>(0xFC | bits2("StopAllImplementOperations.state", u8(m.state)));
+  p[6] = transition_count;
+  p[7] = static_cast<std::uint8_t>(0xFC | bits2(std::string(kName) + ".state", u8(state)));
   return p;
 }
 
-std::optional<StopAllImplementOperations> decodeStopAllImplementOperations(const Payload& p, std::string* problem) {
+std::optional<StopAllImplementOperations> StopAllImplementOperations::decode(const Payload& p, std::string* problem) {
   // Every 2-bit code is meaningful (error stops, n/a says nothing); reserved bits are not checked,
   // as receivers of the ISOBUS shortcut button do not check them either.
   (void)problem;
@@ -287,8 +344,56 @@ std::optional<StopAllImplementOperations> decodeStopAllImplementOperations(const
   return m;
 }
 
+namespace {
+
+template <class T>
+struct Type {
+  using type = T;
+};
+
+// Calls f(Type<T>{}) for the message type T of IsoMessage carrying `pgn`; false if none does.
+template <class F, std::size_t... I>
+bool withTypeOf(std::uint32_t pgn, F&& f, std::index_sequence<I...>) {
+  return ((std::variant_alternative_t<I, IsoMessage>::kPgn == pgn
+               ? (f(Type<std::variant_alternative_t<I, IsoMessage>>{}), true)
+               : false) ||
+          ...);
+}
+
+template <class F>
+bool withTypeOf(std::uint32_t pgn, F&& f) {
+  return withTypeOf(pgn, std::forward<F>(f), std::make_index_sequence<std::variant_size_v<IsoMessage>>{});
+}
+
+}  // namespace
+
 std::uint32_t pgnOf(const IsoMessage& message) {
   return std::visit([](const auto& m) { return std::decay_t<decltype(m)>::kPgn; }, message);
+}
+
+bool knownPgn(std::uint32_t pgn) {
+  return withTypeOf(pgn, [](auto) {});
+}
+
+std::optional<std::uint8_t> pgnLength(std::uint32_t pgn) {
+  std::optional<std::uint8_t> length;
+  withTypeOf(pgn, [&](auto t) { length = decltype(t)::type::kLength; });
+  return length;
+}
+
+std::string pgnName(std::uint32_t pgn) {
+  std::string name = "PGN " + hex(pgn);
+  withTypeOf(pgn, [&](auto t) { name = decltype(t)::type::kName; });
+  return name;
+}
+
+std::optional<IsoMessage> decodePayload(std::uint32_t pgn, const Payload& payload, std::string* problem) {
+  std::optional<IsoMessage> message;
+  const bool known = withTypeOf(pgn, [&](auto t) {
+    if (auto m = decltype(t)::type::decode(payload, problem)) message = std::move(*m);
+  });
+  if (!known) setProblem(problem, "no message type carries PGN " + hex(pgn));
+  return message;
 }
 
 can_frame encodeFrame(const IsoMessage& message, const Addressing& addressing) {
@@ -300,27 +405,14 @@ can_frame encodeFrame(const IsoMessage& message, const Addressing& addressing) {
         id.priority = addressing.priority.value_or(T::kDefaultPriority);
         id.source = addressing.source;
         id.destination = addressing.destination;
-        const Payload payload = encodePayload(m);
+        const Payload payload = m.encode();
         can_frame f{};
         f.can_id = encodeJ1939Id(id) | CAN_EFF_FLAG;
-        f.can_dlc = 8;
-        std::memcpy(f.data, payload.data(), payload.size());
+        f.can_dlc = T::kLength;
+        std::memcpy(f.data, payload.data(), T::kLength);
         return f;
       },
       message);
-}
-
-std::string pgnName(std::uint32_t pgn) {
-  switch (pgn) {
-    case kPgnGuidanceMachineInfo: return "GuidanceMachineInfo";
-    case kPgnGuidanceSystemCommand: return "GuidanceSystemCommand";
-    case kPgnMachineSelectedSpeedCmd: return "MachineSelectedSpeedCommand";
-    case kPgnWheelBasedSpeedDistance: return "WheelBasedSpeedDistance";
-    case kPgnTractorFunctionCommand: return "TractorFunctionCommand";
-    case kPgnTractorFunctionStatus: return "TractorFunctionStatus";
-    case kPgnStopAllImplementOperations: return "StopAllImplementOperations";
-    default: return "PGN " + hex(pgn);
-  }
 }
 
 }  // namespace can

@@ -35,13 +35,13 @@ void expectInvalid(Fn fn, std::initializer_list<const char*> parts) {
 
 TEST(J1939Id, EncodesPdu1WithDestinationInPs) {
   // priority 3 -> 3 << 26 = 0x0C000000; PF 0xAD -> 0x00AD0000; DA 0xF0 -> 0xF000; SA 0x80.
-  J1939Id id{3, kPgnGuidanceSystemCommand, 0xF0, 0x80};
+  J1939Id id{3, GuidanceSystemCommand::kPgn, 0xF0, 0x80};
   EXPECT_EQ(encodeJ1939Id(id), 0x0CADF080u);
 }
 
 TEST(J1939Id, EncodesPdu2WithGroupExtension) {
   // priority 3, PF 0xFE, PS 0x48 (part of PGN 0xFE48), SA 0xF0 -> 0x0CFE48F0.
-  J1939Id id{3, kPgnWheelBasedSpeedDistance, kGlobalAddress, 0xF0};
+  J1939Id id{3, WheelBasedSpeedDistance::kPgn, kGlobalAddress, 0xF0};
   EXPECT_EQ(encodeJ1939Id(id), 0x0CFE48F0u);
 }
 
@@ -91,17 +91,17 @@ TEST(Curvature, ConvertsRep103ToIsoAtTheBoundary) {
 TEST(GuidanceSystemCommand, StraightIntendedToSteerBytes) {
   // curvature 0 -> raw 0x7D80 little endian 80 7D; byte 2 = 0xFC | 01 (intended to steer) = FD.
   GuidanceSystemCommand m{0.0, CurvatureCommandStatus::kIntendedToSteer};
-  EXPECT_EQ(bytes(encodePayload(m)), (std::vector<std::uint8_t>{0x80, 0x7D, 0xFD, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF}));
+  EXPECT_EQ(bytes(m.encode()), (std::vector<std::uint8_t>{0x80, 0x7D, 0xFD, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF}));
 }
 
 TEST(GuidanceSystemCommand, LeftTurnBytesAndDecode) {
   // +0.1 1/m (left, REP 103) = -100 km^-1 ISO -> raw 31728 = 0x7BF0 -> F0 7B; not intended -> FC.
   GuidanceSystemCommand m{0.1, CurvatureCommandStatus::kNotIntendedToSteer};
   const std::vector<std::uint8_t> expected{0xF0, 0x7B, 0xFC, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF};
-  EXPECT_EQ(bytes(encodePayload(m)), expected);
+  EXPECT_EQ(bytes(m.encode()), expected);
   Payload p;
   std::copy(expected.begin(), expected.end(), p.begin());
-  const auto back = decodeGuidanceSystemCommand(p);
+  const auto back = GuidanceSystemCommand::decode(p);
   ASSERT_TRUE(back.has_value());
   EXPECT_DOUBLE_EQ(back->curvature, 0.1);
   EXPECT_EQ(back->status, CurvatureCommandStatus::kNotIntendedToSteer);
@@ -110,7 +110,7 @@ TEST(GuidanceSystemCommand, LeftTurnBytesAndDecode) {
 TEST(GuidanceSystemCommand, DecodesRightTurnFromIsoBytes) {
   // 68 81 = 0x8168 = 33128 -> 33128 * 0.25 - 8032 = +250 km^-1 (ISO right) = -0.25 1/m REP 103.
   Payload p{0x68, 0x81, 0xFD, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF};
-  const auto m = decodeGuidanceSystemCommand(p);
+  const auto m = GuidanceSystemCommand::decode(p);
   ASSERT_TRUE(m.has_value());
   EXPECT_DOUBLE_EQ(m->curvature, -0.25);
   EXPECT_EQ(m->status, CurvatureCommandStatus::kIntendedToSteer);
@@ -134,29 +134,29 @@ TEST(GuidanceMachineInfo, Bytes) {
   m.steering_readiness = BitState::kOn;
   m.steering_input_position = BitState::kOff;
   m.request_reset_command_status = BitState::kOff;
-  m.limit_status = GuidanceLimitStatus::kNotLimited;
+  m.limit_status = LimitStatus::kNotLimited;
   m.exit_reason_code = 0x3F;
   m.remote_engage_switch = BitState::kNotAvailable;
-  EXPECT_EQ(bytes(encodePayload(m)), (std::vector<std::uint8_t>{0x48, 0x7E, 0x04, 0x1F, 0xFF, 0xFF, 0xFF, 0xFF}));
+  EXPECT_EQ(bytes(m.encode()), (std::vector<std::uint8_t>{0x48, 0x7E, 0x04, 0x1F, 0xFF, 0xFF, 0xFF, 0xFF}));
 }
 
 TEST(GuidanceMachineInfo, DecodesFieldsAndRejectsReservedLimitStatus) {
   // byte 2 = 0xE1: lockout 01, readiness 00, input 10, reset 11; byte 3 = 0xDF: limit 110 = fault;
   // byte 4 = 0x45: exit code 5, remote engage 01.
   Payload p{0x80, 0x7D, 0xE1, 0xDF, 0x45, 0xFF, 0xFF, 0xFF};
-  const auto m = decodeGuidanceMachineInfo(p);
+  const auto m = GuidanceMachineInfo::decode(p);
   ASSERT_TRUE(m.has_value());
   EXPECT_DOUBLE_EQ(m->estimated_curvature, 0.0);
   EXPECT_EQ(m->mechanical_system_lockout, BitState::kOn);
   EXPECT_EQ(m->steering_readiness, BitState::kOff);
   EXPECT_EQ(m->steering_input_position, BitState::kError);
   EXPECT_EQ(m->request_reset_command_status, BitState::kNotAvailable);
-  EXPECT_EQ(m->limit_status, GuidanceLimitStatus::kNonRecoverableFault);
+  EXPECT_EQ(m->limit_status, LimitStatus::kNonRecoverableFault);
   EXPECT_EQ(m->exit_reason_code, 5);
   EXPECT_EQ(m->remote_engage_switch, BitState::kOn);
   p[3] = 0x9F;  // limit status 100 = reserved
   std::string problem;
-  EXPECT_FALSE(decodeGuidanceMachineInfo(p, &problem).has_value());
+  EXPECT_FALSE(GuidanceMachineInfo::decode(p, &problem).has_value());
   EXPECT_NE(problem.find("reserved"), std::string::npos);
 }
 
@@ -164,20 +164,20 @@ TEST(MachineSelectedSpeedCommand, Bytes) {
   // 2.5 m/s = 2500 mm/s = 0x09C4 -> C4 09; limit 3.0 m/s = 3000 = 0x0BB8 -> B8 0B;
   // bytes 4..6 not used (FF); byte 7 = 0xFC | direction 01 (forward) = FD.
   MachineSelectedSpeedCommand m{2.5, 3.0, MachineDirection::kForward};
-  EXPECT_EQ(bytes(encodePayload(m)), (std::vector<std::uint8_t>{0xC4, 0x09, 0xB8, 0x0B, 0xFF, 0xFF, 0xFF, 0xFD}));
+  EXPECT_EQ(bytes(m.encode()), (std::vector<std::uint8_t>{0xC4, 0x09, 0xB8, 0x0B, 0xFF, 0xFF, 0xFF, 0xFD}));
   m.direction = MachineDirection::kReverse;  // 00 -> byte 7 = FC
-  EXPECT_EQ(encodePayload(m)[7], 0xFC);
+  EXPECT_EQ(m.encode()[7], 0xFC);
   const can_frame f = encodeFrame(m, {0x80, kGlobalAddress, {}});
   EXPECT_EQ(f.can_id, 0x0CFD4380u | CAN_EFF_FLAG);  // priority 3, PGN 0xFD43, SA 0x80
 }
 
 TEST(MachineSelectedSpeedCommand, RejectsUnencodableSpeeds) {
-  expectInvalid([] { encodePayload(MachineSelectedSpeedCommand{-0.1, 3.0, MachineDirection::kForward}); },
+  expectInvalid([] { (MachineSelectedSpeedCommand{-0.1, 3.0, MachineDirection::kForward}).encode(); },
                 {"MachineSelectedSpeedCommand.speed_setpoint", "-0.1"});
-  expectInvalid([] { encodePayload(MachineSelectedSpeedCommand{1.0, 64.3, MachineDirection::kForward}); },
+  expectInvalid([] { (MachineSelectedSpeedCommand{1.0, 64.3, MachineDirection::kForward}).encode(); },
                 {"MachineSelectedSpeedCommand.speed_limit", "64.3"});
   // 64.255 m/s = 0xFAFF, the largest valid code.
-  EXPECT_EQ(encodePayload(MachineSelectedSpeedCommand{64.255, 0.0, MachineDirection::kForward})[1], 0xFA);
+  EXPECT_EQ((MachineSelectedSpeedCommand{64.255, 0.0, MachineDirection::kForward}).encode()[1], 0xFA);
 }
 
 TEST(WheelBasedSpeedDistance, Bytes) {
@@ -192,8 +192,8 @@ TEST(WheelBasedSpeedDistance, Bytes) {
   m.key_switch = BitState::kOn;
   m.implement_start_stop = BitState::kNotAvailable;
   m.operator_direction_reversed = BitState::kOff;
-  EXPECT_EQ(bytes(encodePayload(m)), (std::vector<std::uint8_t>{0xD2, 0x04, 0x15, 0xCD, 0x5B, 0x07, 0xFF, 0x35}));
-  const auto back = decodeWheelBasedSpeedDistance(encodePayload(m));
+  EXPECT_EQ(bytes(m.encode()), (std::vector<std::uint8_t>{0xD2, 0x04, 0x15, 0xCD, 0x5B, 0x07, 0xFF, 0x35}));
+  const auto back = WheelBasedSpeedDistance::decode(m.encode());
   ASSERT_TRUE(back.has_value());
   EXPECT_NEAR(back->speed, 1.234, 1e-12);
   EXPECT_NEAR(back->distance, 123456.789, 1e-6);
@@ -203,10 +203,10 @@ TEST(WheelBasedSpeedDistance, Bytes) {
 TEST(WheelBasedSpeedDistance, RejectsErrorCodesOnDecode) {
   Payload p{0x00, 0xFE, 0, 0, 0, 0, 0xFF, 0xFD};  // speed 0xFE00: J1939 error indicator
   std::string problem;
-  EXPECT_FALSE(decodeWheelBasedSpeedDistance(p, &problem).has_value());
+  EXPECT_FALSE(WheelBasedSpeedDistance::decode(p, &problem).has_value());
   EXPECT_NE(problem.find("0xFE00"), std::string::npos);
   Payload q{0x00, 0x00, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFD};  // distance not available
-  EXPECT_FALSE(decodeWheelBasedSpeedDistance(q).has_value());
+  EXPECT_FALSE(WheelBasedSpeedDistance::decode(q).has_value());
 }
 
 TEST(TractorFunctions, CommandBytes) {
@@ -221,15 +221,15 @@ TEST(TractorFunctions, CommandBytes) {
   m.hitch_position_percent = 50.0;
   m.gear = 3;
   m.engine_speed_rpm = 1800.0;
-  EXPECT_EQ(bytes(encodePayload(m)), (std::vector<std::uint8_t>{0x05, 0x7D, 0x03, 0x40, 0x38, 0xFF, 0xFF, 0xFF}));
+  EXPECT_EQ(bytes(m.encode()), (std::vector<std::uint8_t>{0x05, 0x7D, 0x03, 0x40, 0x38, 0xFF, 0xFF, 0xFF}));
   const can_frame f = encodeFrame(m, {0x80, kGlobalAddress, {}});
   EXPECT_EQ(f.can_id, 0x0CFF2080u | CAN_EFF_FLAG);  // priority 3, proprietary B PGN 0xFF20
 }
 
 TEST(TractorFunctions, AllNoChangeIsAllOnes) {
   TractorFunctionCommand m;  // defaults: no change everywhere
-  EXPECT_EQ(bytes(encodePayload(m)), std::vector<std::uint8_t>(8, 0xFF));
-  const auto back = decodeTractorFunctionCommand(encodePayload(m));
+  EXPECT_EQ(bytes(m.encode()), std::vector<std::uint8_t>(8, 0xFF));
+  const auto back = TractorFunctionCommand::decode(m.encode());
   ASSERT_TRUE(back.has_value());
   EXPECT_EQ(back->shuttle, ShuttleDirection::kNoChange);
   EXPECT_FALSE(back->hitch_position_percent.has_value());
@@ -240,14 +240,14 @@ TEST(TractorFunctions, AllNoChangeIsAllOnes) {
 TEST(TractorFunctions, RejectsOutOfRange) {
   TractorFunctionCommand m;
   m.hitch_position_percent = 100.5;
-  expectInvalid([&] { encodePayload(m); }, {"TractorFunctionCommand.hitch_position_percent", "100.5"});
+  expectInvalid([&] { m.encode(); }, {"TractorFunctionCommand.hitch_position_percent", "100.5"});
   m.hitch_position_percent.reset();
   m.gear = 32;
-  expectInvalid([&] { encodePayload(m); }, {"TractorFunctionCommand.gear", "32"});
+  expectInvalid([&] { m.encode(); }, {"TractorFunctionCommand.gear", "32"});
   Payload p{0xFF, 251, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF};  // hitch 251 > 250 (100 %)
-  EXPECT_FALSE(decodeTractorFunctionCommand(p).has_value());
+  EXPECT_FALSE(TractorFunctionCommand::decode(p).has_value());
   Payload q{0xFF, 0xFF, 0xFF, 0x00, 0xFB, 0xFF, 0xFF, 0xFF};  // engine speed 0xFB00 reserved
-  EXPECT_FALSE(decodeTractorFunctionStatus(q).has_value());
+  EXPECT_FALSE(TractorFunctionStatus::decode(q).has_value());
 }
 
 TEST(RoundTrip, RandomMessagesSurviveEncodeAndDecodeWithinHalfABit) {
@@ -317,34 +317,34 @@ TEST(StopAllImplementOperations, StopAndPermitBytesAndTheFrameId) {
   StopAllImplementOperations stop;
   stop.state = ImplementOperations::kStop;
   stop.transition_count = 1;
-  EXPECT_EQ(bytes(encodePayload(stop)), (std::vector<std::uint8_t>{0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x01, 0xFC}));
+  EXPECT_EQ(bytes(stop.encode()), (std::vector<std::uint8_t>{0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x01, 0xFC}));
   StopAllImplementOperations permit;
   permit.state = ImplementOperations::kPermit;
   permit.transition_count = 7;
-  EXPECT_EQ(bytes(encodePayload(permit)), (std::vector<std::uint8_t>{0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x07, 0xFD}));
+  EXPECT_EQ(bytes(permit.encode()), (std::vector<std::uint8_t>{0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x07, 0xFD}));
   // Priority 3, PGN 0xFD02, from the navigator 0x80: 3 << 26 | 0xFD02 << 8 | 0x80 = 0x0CFD0280.
   const can_frame f = encodeFrame(stop, Addressing{0x80, kGlobalAddress, {}});
   EXPECT_EQ(f.can_id, 0x0CFD0280u | CAN_EFF_FLAG);
-  EXPECT_EQ(pgnName(kPgnStopAllImplementOperations), "StopAllImplementOperations");
+  EXPECT_EQ(pgnName(StopAllImplementOperations::kPgn), "StopAllImplementOperations");
   // Decode: every state code is meaningful; error stops (fail safe), n/a says nothing.
-  const auto d = decodeStopAllImplementOperations({0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x2A, 0xFC});
+  const auto d = StopAllImplementOperations::decode({0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x2A, 0xFC});
   ASSERT_TRUE(d.has_value());
   EXPECT_EQ(d->state, ImplementOperations::kStop);
   EXPECT_EQ(d->transition_count, 0x2A);
   EXPECT_TRUE(d->stops());
-  EXPECT_TRUE(decodeStopAllImplementOperations({0, 0, 0, 0, 0, 0, 0, 0xFE})->stops());   // error
-  EXPECT_FALSE(decodeStopAllImplementOperations({0, 0, 0, 0, 0, 0, 0, 0xFF})->stops());  // n/a
-  EXPECT_FALSE(decodeStopAllImplementOperations({0, 0, 0, 0, 0, 0, 0, 0xFD})->stops());  // permit
+  EXPECT_TRUE(StopAllImplementOperations::decode({0, 0, 0, 0, 0, 0, 0, 0xFE})->stops());   // error
+  EXPECT_FALSE(StopAllImplementOperations::decode({0, 0, 0, 0, 0, 0, 0, 0xFF})->stops());  // n/a
+  EXPECT_FALSE(StopAllImplementOperations::decode({0, 0, 0, 0, 0, 0, 0, 0xFD})->stops());  // permit
   StopAllImplementOperations bad;
   bad.state = static_cast<ImplementOperations>(4);
-  expectInvalid([&] { encodePayload(bad); }, {"StopAllImplementOperations.state", "4"});
+  expectInvalid([&] { bad.encode(); }, {"StopAllImplementOperations.state", "4"});
 }
 
 TEST(FrameDecoder, StopSwitchFramesAreAcceptedFromAnySourceButNothingElseIs) {
   DecoderOptions options;
   options.own_address = 0xF0;
   options.accepted_sources = {0x80};
-  options.any_source_pgns = {kPgnStopAllImplementOperations};
+  options.any_source_pgns = {StopAllImplementOperations::kPgn};
   FrameDecoder decoder(options);
   // A physical e-stop ECU at 0x2A: 0x0CFD022A.
   const DecodeResult r = decoder.decode(frameWith(0x0CFD022A, {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x01, 0xFC}));
@@ -487,7 +487,7 @@ TEST(PublishedVectors, AgIsoStackGuidanceTestFrames) {
   EXPECT_EQ(m.steering_readiness, BitState::kOn);
   EXPECT_EQ(m.steering_input_position, BitState::kOn);
   EXPECT_EQ(m.request_reset_command_status, BitState::kOn);
-  EXPECT_EQ(m.limit_status, GuidanceLimitStatus::kNotAvailable);
+  EXPECT_EQ(m.limit_status, LimitStatus::kNotAvailable);
   EXPECT_EQ(m.exit_reason_code, 36);
   EXPECT_EQ(m.remote_engage_switch, BitState::kOn);
   // Its encoder test: machine info from SA 0x44 to global is id 0x0CACFF44 (priority 3).

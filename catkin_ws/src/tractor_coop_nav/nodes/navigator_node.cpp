@@ -71,6 +71,7 @@ int main(int argc, char** argv) {
     o.nav.own_address = static_cast<std::uint8_t>(address(pnh, "own_address", o.nav.own_address));
     o.nav.ecu_address = static_cast<std::uint8_t>(address(pnh, "ecu_address", o.nav.ecu_address));
     o.nav.pose_timeout = optionalParam<double>(pnh, "pose_timeout", o.nav.pose_timeout);
+    o.nav.speed_source.timeout = optionalParam<double>(pnh, "speed_source_timeout", o.nav.speed_source.timeout);
     o.nav.robot_speed_limit = job.scenario.formation.v_max;
     o.map_frame = optionalParam<std::string>(pnh, "map_frame", o.map_frame);
     o.base_frame = optionalParam<std::string>(pnh, "base_frame", o.nav.tractor_id + "/base_link");
@@ -187,14 +188,18 @@ int main(int argc, char** argv) {
       const double t = ros::Time::now().toSec();
       const double age = navigator.lastEcuFrameTime() < 0.0 ? -1.0 : t - navigator.lastEcuFrameTime();
       const bool open = bus->state() == tractor_coop::can::DriverState::kOpen;
+      const tractor_coop_nav::SpeedSourceSelector& speed = navigator.speedSource();
       if (!open)
         stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "bus not open");
       else if (age < 0.0)
         stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no frame from the ECU yet");
       else if (age > 0.5)
         stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "ECU silent");
+      else if (speed.current() == tractor_coop_nav::SpeedSource::kNone)
+        stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "ECU reporting, no speed report");
       else
-        stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "ECU reporting");
+        stat.summary(diagnostic_msgs::DiagnosticStatus::OK,
+                     std::string("ECU reporting, speed: ") + tractor_coop_nav::speedSourceName(speed.current()));
       std::uint64_t sent = 0, received = 0;
       for (const auto& kv : navigator.sentPerPgn()) sent += kv.second;
       for (const auto& kv : navigator.receivedPerPgn()) received += kv.second;
@@ -202,8 +207,17 @@ int main(int argc, char** argv) {
       stat.add("bus open", open ? "true" : "false");
       stat.add("frames sent", sent);
       stat.add("frames received", received);
-      stat.add("frames rejected", navigator.decodeCounters().totalRejected());
+      for (const auto& [name, count] : navigator.decodeCounters().diagnosticRows()) stat.add(name, count);
       stat.add("ECU status age s", age);
+      // The speed report in use (machine selected > ground-based > wheel-based while reporting).
+      stat.add("speed source", tractor_coop_nav::speedSourceName(speed.current()));
+      stat.add("speed source switches", speed.switches());
+      for (const auto source : {tractor_coop_nav::SpeedSource::kMachineSelected, tractor_coop_nav::SpeedSource::kGroundBased,
+                                tractor_coop_nav::SpeedSource::kWheelBased}) {
+        const std::string n = tractor_coop_nav::speedSourceName(source);
+        stat.add("speed " + n + " age s", speed.age(source, t));
+        stat.add("speed " + n + " refused", speed.refused(source));
+      }
     });
     updater.add("emergency stop", [&](diagnostic_updater::DiagnosticStatusWrapper& stat) {
       const tractor_coop_nav::EmergencyStopLatch& l = navigator.emergencyStopLatch();

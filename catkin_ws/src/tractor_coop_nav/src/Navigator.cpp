@@ -20,6 +20,7 @@ void NavigatorOptions::validate() const {
   if (ecu_address > 0xFD) failInput("~ecu_address", std::to_string(ecu_address), "must be a J1939 address 0..253");
   requirePositive("~pose_timeout", pose_timeout);
   requirePositive("~robot_speed_limit", robot_speed_limit);
+  speed_source.validate("~speed_source");
 }
 
 namespace {
@@ -41,9 +42,10 @@ Navigator::Navigator(const NavigatorOptions& options, const TractorRoute& route,
         can::DecoderOptions d;
         d.own_address = options.own_address;
         d.accepted_sources = {options.ecu_address};
-        d.any_source_pgns = {can::kPgnStopAllImplementOperations};  // a stop switch anywhere on the bus
+        d.any_source_pgns = {can::StopAllImplementOperations::kPgn};  // a stop switch anywhere on the bus
         return d;
-      }()) {
+      }()),
+      speed_source_(options.speed_source) {
   updateState();
 }
 
@@ -88,12 +90,17 @@ void Navigator::readBus() {
       continue;
     }
     if (r.frame->id.source == options_.ecu_address) last_ecu_frame_ = now_;
-    if (const auto* w = std::get_if<can::WheelBasedSpeedDistance>(&r.frame->message)) {
-      ecu_speed_ = w->direction == can::MachineDirection::kReverse ? -w->speed : w->speed;
+    if (const auto* m = std::get_if<can::MachineSelectedSpeed>(&r.frame->message)) {
+      speed_source_.offer(SpeedSource::kMachineSelected, *m, now_);
+    } else if (const auto* gb = std::get_if<can::GroundBasedSpeedDistance>(&r.frame->message)) {
+      speed_source_.offer(SpeedSource::kGroundBased, *gb, now_);
+    } else if (const auto* w = std::get_if<can::WheelBasedSpeedDistance>(&r.frame->message)) {
+      speed_source_.offer(SpeedSource::kWheelBased, *w, now_);
     } else if (const auto* g = std::get_if<can::GuidanceMachineInfo>(&r.frame->message)) {
       ecu_curvature_ = g->estimated_curvature;  // what the vehicle steers, dead time behind the command
     }
   }
+  speed_source_.update(now_);
 }
 
 void Navigator::send(const can::IsoMessage& m) {
@@ -165,14 +172,14 @@ void Navigator::tick(double now) {
 
 void Navigator::updateState() {
   state_.pose = estimate_;
-  state_.speed = ecu_speed_;
+  state_.speed = speed_source_.speed();
   state_.curvature = follower_.lastCommand().curvature;
   state_.segment_index = static_cast<int>(follower_.segmentIndex());
   state_.vehicle_segment_index = static_cast<int>(follower_.vehicleSegmentIndex());
   // The batch simulator's way (control/FollowerObservation.hpp): vehicle view plus prediction fields.
   FollowerObservationInput in;
   in.estimate = estimate_;
-  in.speed = ecu_speed_;
+  in.speed = speed_source_.speed();
   in.curvature = ecu_curvature_ ? *ecu_curvature_ : follower_.lastCommand().curvature;
   in.command = &last_command_;
   in.max_speed = max_speed_;

@@ -102,14 +102,14 @@ TEST(NavigatorOverCan, DrivesPassUTurnPassThroughTheBus) {
   EXPECT_LE(run.mean_abs_pass, 0.03);
   // Every navigator cycle sent both commands; the ECU answered every 100 ms with both reports.
   const auto ticks = static_cast<std::uint64_t>(run.time / 0.1);
-  EXPECT_GE(run.sent.at(can::kPgnGuidanceSystemCommand), ticks - 1);
-  EXPECT_GE(run.sent.at(can::kPgnMachineSelectedSpeedCmd), ticks - 1);
-  EXPECT_GE(run.received.at(can::kPgnGuidanceMachineInfo), ticks - 2);
-  EXPECT_GE(run.received.at(can::kPgnWheelBasedSpeedDistance), ticks - 2);
+  EXPECT_GE(run.sent.at(can::GuidanceSystemCommand::kPgn), ticks - 1);
+  EXPECT_GE(run.sent.at(can::MachineSelectedSpeedCommand::kPgn), ticks - 1);
+  EXPECT_GE(run.received.at(can::GuidanceMachineInfo::kPgn), ticks - 2);
+  EXPECT_GE(run.received.at(can::WheelBasedSpeedDistance::kPgn), ticks - 2);
   EXPECT_EQ(run.ecu_rejected, 0u);
   std::printf("closed loop over CAN: %.1f s, lateral RMS %.4f m, mean |e| %.4f m, %llu guidance frames\n", run.time,
               run.rms_pass, run.mean_abs_pass,
-              static_cast<unsigned long long>(run.sent.at(can::kPgnGuidanceSystemCommand)));
+              static_cast<unsigned long long>(run.sent.at(can::GuidanceSystemCommand::kPgn)));
 }
 
 TEST(NavigatorOptions, RejectsBadValuesNamingTheParameter) {

@@ -22,10 +22,16 @@ struct EcuStubOptions {
   std::uint8_t navigator_address = kNavigatorAddress;  ///< the only accepted command source
   /// ISO 11783-7 receivers treat a command as lost after about 300 ms: the ECU then stops.
   double command_timeout = 0.3;  ///< s
-  double status_period = 0.1;    ///< Machine Info, Wheel-based Speed, function status, s
+  double status_period = 0.1;    ///< Machine Info, the speed reports, function status, s
+  /// The speed reports broadcast every status_period, as a tractor ECU does (ISO 11783-7). By
+  /// default the Machine Selected Speed and the Wheel-based Speed: the simulated tractor has wheel
+  /// sensors and no radar (the plant has no wheel slip, so a radar would measure the same speed).
+  bool send_machine_selected_speed = true;  ///< PGN 0xF022, source: ground-based with a radar, else wheel-based
+  bool send_ground_based_speed = false;     ///< PGN 0xFE49, a tractor with a radar
+  bool send_wheel_based_speed = true;       ///< PGN 0xFE48
 
   /// Throws InvalidInput naming `name`.<field>: timeouts and periods > 0, addresses distinct and
-  /// not 0xFE / 0xFF.
+  /// not 0xFE / 0xFF, at least one speed report (the navigator's speed comes from them).
   void validate(const std::string& name) const;
 };
 
@@ -72,7 +78,7 @@ class EcuStub {
   const TractorFunctions& functions() const { return functions_; }
   double curvatureCommand() const { return curvature_cmd_; }  ///< 1/m, REP 103, as applied
   double speedCommand() const { return speed_cmd_; }          ///< m/s, signed, as applied
-  /// Status cycles sent (each: Machine Info, Wheel-based Speed, function status).
+  /// Status cycles sent (each: Machine Info, the enabled speed reports, function status).
   std::uint64_t statusCyclesSent() const { return status_cycles_; }
 
  private:
@@ -89,6 +95,7 @@ class EcuStub {
   TractorFunctions functions_;
   double curvature_cmd_ = 0.0;
   double speed_cmd_ = 0.0;
+  bool speed_limited_ = false;  ///< the commanded speed is above the plant's max_speed
   double last_guidance_ = -1.0;  ///< plant time of the last valid command, < 0 = never
   double last_speed_ = -1.0;
   double next_status_ = 0.0;

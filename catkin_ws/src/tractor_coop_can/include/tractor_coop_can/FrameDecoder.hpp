@@ -7,6 +7,8 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tractor_coop_can/IsoMessages.hpp"
 #include "tractor_coop_can/J1939Id.hpp"
@@ -18,7 +20,7 @@ namespace can {
 /// handed on, so nothing malformed can reach the steering or the speed control.
 enum class RejectReason : std::uint8_t {
   kBadId = 0,           ///< 11-bit, remote, error frame, or EDP set
-  kUnknownPgn,          ///< a PGN this codec does not know
+  kUnknownPgn,          ///< a PGN no message type of the IsoMessage registry carries
   kBadDlc,              ///< not 8 data bytes
   kOutOfRange,          ///< a field outside its valid range or a reserved code
   kNotAddressedToUs,    ///< PDU1 frame for another destination address
@@ -37,6 +39,9 @@ struct DecodeCounters {
   std::uint64_t count(RejectReason r) const { return rejected[static_cast<std::size_t>(r)]; }
   /// Frames rejected for any reason.
   std::uint64_t totalRejected() const;
+  /// The counts as (name, value) rows for a diagnostics status: "frames accepted", "frames
+  /// rejected", then "frames rejected <reason>" for every reason (e.g. "frames rejected unknown_pgn").
+  std::vector<std::pair<std::string, std::uint64_t>> diagnosticRows() const;
 };
 
 /// Which frames a receiver accepts.

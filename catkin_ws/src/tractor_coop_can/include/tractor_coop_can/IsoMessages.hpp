@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <variant>
 
 #include "tractor_coop_can/J1939Id.hpp"
@@ -14,18 +15,20 @@ namespace tractor_coop {
 namespace can {
 
 // ISO 11783-7 style messages between the navigator and the tractor ECU (docs/can.md has the byte
-// layouts and where they come from). Structs carry SI units and REP 103 signs; the codec scales
-// to the wire units (km^-1, mm/s, mm) and converts the curvature sign at this boundary only.
-
-/// Parameter group numbers used on the tractor bus.
-constexpr std::uint32_t kPgnGuidanceMachineInfo = 0xAC00;      ///< 44032, PDU1
-constexpr std::uint32_t kPgnGuidanceSystemCommand = 0xAD00;    ///< 44288, PDU1
-constexpr std::uint32_t kPgnMachineSelectedSpeedCmd = 0xFD43;  ///< 64835, PDU2
-constexpr std::uint32_t kPgnWheelBasedSpeedDistance = 0xFE48;  ///< 65096, PDU2
-constexpr std::uint32_t kPgnTractorFunctionCommand = 0xFF20;   ///< Proprietary B, ours
-constexpr std::uint32_t kPgnTractorFunctionStatus = 0xFF21;    ///< Proprietary B, ours
-/// All Implements Stop Operations Switch State (ISO 11783-7, the ISOBUS shortcut button), PDU2.
-constexpr std::uint32_t kPgnStopAllImplementOperations = 0xFD02;  ///< 64770
+// layouts, where they come from and how to add one). Structs carry SI units and REP 103 signs; the
+// codec scales to the wire units (km^-1, mm/s, mm) and converts the curvature sign at this boundary
+// only.
+//
+// A message type is one struct that carries everything about its parameter group:
+//   kPgn, kName, kLength (data bytes), kDefaultPriority,
+//   Payload encode() const          validates every field (InvalidInput naming "<kName>.<field>" and
+//                                   the value for NaN, out-of-range or reserved values), scales, and
+//                                   fills unused bits with 1s;
+//   static std::optional<T> decode(const Payload&, std::string* problem)
+//                                   nullopt with *problem set for a J1939 error / not-available
+//                                   code in a data field or a reserved enum value.
+// Every type is registered once, in the IsoMessage type list at the end of this header: the frame
+// decoder, pgnName and the PGN uniqueness check all read that list.
 
 /// Source addresses on the tractor bus (our choice; docs/can.md): the tractor ECU and the navigator
 /// (first address of the self-configurable range).
@@ -50,8 +53,9 @@ enum class CurvatureCommandStatus : std::uint8_t {
   kNotAvailable = 3
 };
 
-/// Guidance limit status of the Machine Info message (3 bits; 4 and 5 are reserved and rejected).
-enum class GuidanceLimitStatus : std::uint8_t {
+/// Limit status of ISO 11783-7's machine reports (Guidance Machine Info, Machine Selected Speed;
+/// 3 bits; 4 and 5 are reserved and rejected).
+enum class LimitStatus : std::uint8_t {
   kNotLimited = 0,
   kOperatorLimited = 1,  ///< request cannot be implemented
   kLimitedHigh = 2,      ///< only lower command values change anything
@@ -60,52 +64,114 @@ enum class GuidanceLimitStatus : std::uint8_t {
   kNotAvailable = 7
 };
 
+/// Which sensor the tractor ECU took the Machine Selected Speed from (3 bits; 5 and 6 are reserved
+/// and rejected).
+enum class SpeedSource : std::uint8_t {
+  kWheelBased = 0,       ///< wheel or transmission sensor
+  kGroundBased = 1,      ///< radar
+  kNavigationBased = 2,  ///< GNSS
+  kBlended = 3,
+  kSimulated = 4,
+  kNotAvailable = 7
+};
+
 /// Shuttle (forward/reverse switch) of the proprietary function message.
 enum class ShuttleDirection : std::uint8_t { kReverse = 0, kForward = 1, kNeutral = 2, kNoChange = 3 };
 
-/// Guidance System Command (PGN 0xAD00), navigator -> ECU, 100 ms: the curvature to steer.
+/// Guidance System Command (PGN 0xAD00, PDU1), navigator -> ECU, 100 ms: the curvature to steer.
 struct GuidanceSystemCommand {
-  static constexpr std::uint32_t kPgn = kPgnGuidanceSystemCommand;
+  static constexpr std::uint32_t kPgn = 0xAD00;
+  static constexpr const char* kName = "GuidanceSystemCommand";
+  static constexpr std::uint8_t kLength = 8;
   static constexpr std::uint8_t kDefaultPriority = 3;
   double curvature = 0.0;  ///< 1/m, REP 103: positive = turning left when driving forward
   CurvatureCommandStatus status = CurvatureCommandStatus::kNotIntendedToSteer;
+
+  Payload encode() const;
+  static std::optional<GuidanceSystemCommand> decode(const Payload& p, std::string* problem = nullptr);
 };
 
-/// Agricultural Guidance Machine Info (PGN 0xAC00), ECU -> navigator, 100 ms: what the steering
-/// actually does and whether it accepts commands.
+/// Agricultural Guidance Machine Info (PGN 0xAC00, PDU1), ECU -> navigator, 100 ms: what the
+/// steering actually does and whether it accepts commands.
 struct GuidanceMachineInfo {
-  static constexpr std::uint32_t kPgn = kPgnGuidanceMachineInfo;
+  static constexpr std::uint32_t kPgn = 0xAC00;
+  static constexpr const char* kName = "GuidanceMachineInfo";
+  static constexpr std::uint8_t kLength = 8;
   static constexpr std::uint8_t kDefaultPriority = 3;
   double estimated_curvature = 0.0;  ///< 1/m, REP 103 sign (+ = left)
   BitState mechanical_system_lockout = BitState::kNotAvailable;
   BitState steering_readiness = BitState::kNotAvailable;     ///< kOn = ready for guidance
   BitState steering_input_position = BitState::kNotAvailable;
   BitState request_reset_command_status = BitState::kNotAvailable;  ///< kOn = reset required
-  GuidanceLimitStatus limit_status = GuidanceLimitStatus::kNotAvailable;
+  LimitStatus limit_status = LimitStatus::kNotAvailable;
   std::uint8_t exit_reason_code = 0x3F;  ///< 6 bits; 0x3F = not available
   BitState remote_engage_switch = BitState::kNotAvailable;
+
+  Payload encode() const;
+  static std::optional<GuidanceMachineInfo> decode(const Payload& p, std::string* problem = nullptr);
 };
 
-/// Machine Selected Speed Command (PGN 0xFD43), navigator -> ECU, 100 ms.
+/// Machine Selected Speed Command (PGN 0xFD43, PDU2), navigator -> ECU, 100 ms.
 struct MachineSelectedSpeedCommand {
-  static constexpr std::uint32_t kPgn = kPgnMachineSelectedSpeedCmd;
+  static constexpr std::uint32_t kPgn = 0xFD43;
+  static constexpr const char* kName = "MachineSelectedSpeedCommand";
+  static constexpr std::uint8_t kLength = 8;
   static constexpr std::uint8_t kDefaultPriority = 3;
   double speed_setpoint = 0.0;  ///< m/s, >= 0 (a magnitude; `direction` gives the sign)
   double speed_limit = 0.0;     ///< m/s, >= 0, the most the ECU may drive
   MachineDirection direction = MachineDirection::kForward;
+
+  Payload encode() const;
+  static std::optional<MachineSelectedSpeedCommand> decode(const Payload& p, std::string* problem = nullptr);
 };
 
-/// Wheel-based Speed and Distance (PGN 0xFE48), ECU -> all, 100 ms.
-struct WheelBasedSpeedDistance {
-  static constexpr std::uint32_t kPgn = kPgnWheelBasedSpeedDistance;
-  static constexpr std::uint8_t kDefaultPriority = 3;
+/// What the three ISO 11783-7 speed reports of the tractor ECU share: bytes 0-1 speed (mm/s),
+/// bytes 2-5 distance (mm), byte 7 bits 0-1 the direction of travel.
+struct SpeedDistance {
   double speed = 0.0;     ///< m/s, >= 0 (magnitude)
   double distance = 0.0;  ///< m travelled, >= 0; the sender wraps it below 4211081.215 m
-  std::uint8_t max_time_of_tractor_power_min = 0xFF;  ///< min; 0xFF = not available
   MachineDirection direction = MachineDirection::kForward;
+};
+
+/// Machine Selected Speed (PGN 0xF022, PDU2), ECU -> all, 100 ms: the speed the tractor ECU takes
+/// as the best it has (ISO 11783-7 asks receivers to prefer it over the other two).
+struct MachineSelectedSpeed : SpeedDistance {
+  static constexpr std::uint32_t kPgn = 0xF022;
+  static constexpr const char* kName = "MachineSelectedSpeed";
+  static constexpr std::uint8_t kLength = 8;
+  static constexpr std::uint8_t kDefaultPriority = 3;
+  std::uint8_t exit_reason_code = 0x3F;  ///< 6 bits (byte 6); 0x3F = not available
+  SpeedSource source = SpeedSource::kNotAvailable;
+  LimitStatus limit_status = LimitStatus::kNotAvailable;
+
+  Payload encode() const;
+  static std::optional<MachineSelectedSpeed> decode(const Payload& p, std::string* problem = nullptr);
+};
+
+/// Ground-based Speed and Distance (PGN 0xFE49, PDU2), ECU -> all, 100 ms: the radar's speed.
+struct GroundBasedSpeedDistance : SpeedDistance {
+  static constexpr std::uint32_t kPgn = 0xFE49;
+  static constexpr const char* kName = "GroundBasedSpeedDistance";
+  static constexpr std::uint8_t kLength = 8;
+  static constexpr std::uint8_t kDefaultPriority = 3;
+
+  Payload encode() const;
+  static std::optional<GroundBasedSpeedDistance> decode(const Payload& p, std::string* problem = nullptr);
+};
+
+/// Wheel-based Speed and Distance (PGN 0xFE48, PDU2), ECU -> all, 100 ms.
+struct WheelBasedSpeedDistance : SpeedDistance {
+  static constexpr std::uint32_t kPgn = 0xFE48;
+  static constexpr const char* kName = "WheelBasedSpeedDistance";
+  static constexpr std::uint8_t kLength = 8;
+  static constexpr std::uint8_t kDefaultPriority = 3;
+  std::uint8_t max_time_of_tractor_power_min = 0xFF;  ///< min; 0xFF = not available
   BitState key_switch = BitState::kNotAvailable;                   ///< kOn = key not off
   BitState implement_start_stop = BitState::kNotAvailable;         ///< kOn = start/enable
   BitState operator_direction_reversed = BitState::kNotAvailable;  ///< kOn = operator reversed
+
+  Payload encode() const;
+  static std::optional<WheelBasedSpeedDistance> decode(const Payload& p, std::string* problem = nullptr);
 };
 
 /// The functions the paper's tractors switch besides steering and speed (Zhang & Noguchi 2016,
@@ -124,64 +190,82 @@ struct TractorFunctions {
 
 /// Proprietary B PGN 0xFF20, navigator -> ECU: the switches to set.
 struct TractorFunctionCommand : TractorFunctions {
-  static constexpr std::uint32_t kPgn = kPgnTractorFunctionCommand;
+  static constexpr std::uint32_t kPgn = 0xFF20;
+  static constexpr const char* kName = "TractorFunctionCommand";
+  static constexpr std::uint8_t kLength = 8;
   static constexpr std::uint8_t kDefaultPriority = 3;
+
+  Payload encode() const;
+  static std::optional<TractorFunctionCommand> decode(const Payload& p, std::string* problem = nullptr);
 };
 
 /// Proprietary B PGN 0xFF21, ECU -> navigator: the switches as they are.
 struct TractorFunctionStatus : TractorFunctions {
-  static constexpr std::uint32_t kPgn = kPgnTractorFunctionStatus;
+  static constexpr std::uint32_t kPgn = 0xFF21;
+  static constexpr const char* kName = "TractorFunctionStatus";
+  static constexpr std::uint8_t kLength = 8;
   static constexpr std::uint8_t kDefaultPriority = 6;
+
+  Payload encode() const;
+  static std::optional<TractorFunctionStatus> decode(const Payload& p, std::string* problem = nullptr);
 };
 
 /// SPN 5140 "Stop all implement operations" (2 bits): 0 stop, 1 permit, 2 error, 3 not available.
 enum class ImplementOperations : std::uint8_t { kStop = 0, kPermit = 1, kError = 2, kNotAvailable = 3 };
 
-/// All Implements Stop Operations Switch State (PGN 0xFD02), broadcast by any control function with
-/// a stop switch (ISOBUS shortcut button, the navigator's emergency stop): every receiver goes to its
-/// safe state on kStop. transition_count counts the sender's permit -> stop transitions since power
-/// up, so a receiver that sees it rise without having seen the stop knows it missed one.
+/// All Implements Stop Operations Switch State (PGN 0xFD02, PDU2), broadcast by any control function
+/// with a stop switch (ISOBUS shortcut button, the navigator's emergency stop): every receiver goes
+/// to its safe state on kStop. transition_count counts the sender's permit -> stop transitions since
+/// power up, so a receiver that sees it rise without having seen the stop knows it missed one.
 struct StopAllImplementOperations {
-  static constexpr std::uint32_t kPgn = kPgnStopAllImplementOperations;
+  static constexpr std::uint32_t kPgn = 0xFD02;
+  static constexpr const char* kName = "StopAllImplementOperations";
+  static constexpr std::uint8_t kLength = 8;
   static constexpr std::uint8_t kDefaultPriority = 3;
   std::uint8_t transition_count = 0;                        ///< byte 6
   ImplementOperations state = ImplementOperations::kNotAvailable;  ///< byte 7 bits 0-1
   /// kStop and kError both stop (fail safe); kNotAvailable says nothing.
   bool stops() const { return state == ImplementOperations::kStop || state == ImplementOperations::kError; }
+
+  Payload encode() const;
+  static std::optional<StopAllImplementOperations> decode(const Payload& p, std::string* problem = nullptr);
 };
 
-/// Any message the codec knows.
-using IsoMessage = std::variant<GuidanceSystemCommand, GuidanceMachineInfo, MachineSelectedSpeedCommand,
-                                WheelBasedSpeedDistance, TractorFunctionCommand, TractorFunctionStatus,
-                                StopAllImplementOperations>;
+/// The registry: every message the codec knows, once. A PGN not in this list is an unknown frame
+/// (FrameDecoder: RejectReason::kUnknownPgn), never decoded as another message.
+using IsoMessage =
+    std::variant<GuidanceSystemCommand, GuidanceMachineInfo, MachineSelectedSpeedCommand, MachineSelectedSpeed,
+                 GroundBasedSpeedDistance, WheelBasedSpeedDistance, TractorFunctionCommand, TractorFunctionStatus,
+                 StopAllImplementOperations>;
+
+namespace detail {
+template <class V, std::size_t... I>
+constexpr bool uniquePgns(std::index_sequence<I...>) {
+  constexpr std::uint32_t pgns[] = {std::variant_alternative_t<I, V>::kPgn...};
+  for (std::size_t a = 0; a < sizeof...(I); ++a)
+    for (std::size_t b = a + 1; b < sizeof...(I); ++b)
+      if (pgns[a] == pgns[b]) return false;
+  return true;
+}
+template <class V, std::size_t... I>
+constexpr bool lengthsFit(std::index_sequence<I...>) {
+  return ((std::variant_alternative_t<I, V>::kLength <= 8) && ...);
+}
+}  // namespace detail
+static_assert(detail::uniquePgns<IsoMessage>(std::make_index_sequence<std::variant_size_v<IsoMessage>>{}),
+              "two message types of IsoMessage carry the same PGN");
+static_assert(detail::lengthsFit<IsoMessage>(std::make_index_sequence<std::variant_size_v<IsoMessage>>{}),
+              "a message longer than 8 bytes needs a transport protocol");
 
 /// Wire scaling constants of ISO 11783-7 / J1939 (per bit, offset).
 constexpr double kCurvatureKmPerBit = 0.25;     ///< km^-1 per bit
 constexpr double kCurvatureOffsetKm = -8032.0;  ///< km^-1 at raw 0
 constexpr std::uint16_t kMaxValid16 = 0xFAFF;   ///< J1939: 0xFB00..0xFFFF are not data
 constexpr std::uint32_t kMaxValid32 = 0xFAFFFFFF;
-
-/// Payload encoders: validate every field (InvalidInput naming "<Message>.<field>" and the value
-/// for NaN, out-of-range or reserved values), scale, and fill unused bits with 1s.
-Payload encodePayload(const GuidanceSystemCommand& m);
-Payload encodePayload(const GuidanceMachineInfo& m);
-Payload encodePayload(const MachineSelectedSpeedCommand& m);
-Payload encodePayload(const WheelBasedSpeedDistance& m);
-Payload encodePayload(const TractorFunctionCommand& m);
-Payload encodePayload(const TractorFunctionStatus& m);
-Payload encodePayload(const StopAllImplementOperations& m);
-
-/// Payload decoders: return nullopt and set *problem (if given) when a value is outside its
-/// valid range (J1939 error/not-available codes in a data field, reserved enum values).
-std::optional<GuidanceSystemCommand> decodeGuidanceSystemCommand(const Payload& p, std::string* problem = nullptr);
-std::optional<GuidanceMachineInfo> decodeGuidanceMachineInfo(const Payload& p, std::string* problem = nullptr);
-std::optional<MachineSelectedSpeedCommand> decodeMachineSelectedSpeedCommand(const Payload& p,
-                                                                             std::string* problem = nullptr);
-std::optional<WheelBasedSpeedDistance> decodeWheelBasedSpeedDistance(const Payload& p, std::string* problem = nullptr);
-std::optional<TractorFunctionCommand> decodeTractorFunctionCommand(const Payload& p, std::string* problem = nullptr);
-std::optional<TractorFunctionStatus> decodeTractorFunctionStatus(const Payload& p, std::string* problem = nullptr);
-std::optional<StopAllImplementOperations> decodeStopAllImplementOperations(const Payload& p,
-                                                                           std::string* problem = nullptr);
+/// The largest distance the speed messages carry (0xFAFFFFFF mm); senders wrap below it.
+constexpr double kMaxDistance = kMaxValid32 * 0.001;
+/// The largest speed the speed messages carry (0xFAFF mm/s).
+constexpr double kMaxSpeed = kMaxValid16 * 0.001;
 
 /// Curvature conversions at the CAN boundary: REP 103 1/m (+ left) <-> ISO raw (+ right, km^-1).
 /// toIsoCurvatureRaw rounds to the nearest 0.25 km^-1 and throws InvalidInput (naming `name`)
@@ -196,14 +280,25 @@ struct Addressing {
   std::optional<std::uint8_t> priority;  ///< nullopt = the message's kDefaultPriority
 };
 
-/// Encodes a message into a complete extended CAN frame (id with CAN_EFF_FLAG, DLC 8).
+/// Encodes a message into a complete extended CAN frame (id with CAN_EFF_FLAG, DLC kLength).
 can_frame encodeFrame(const IsoMessage& message, const Addressing& addressing);
 
 /// The PGN of the message held by the variant.
 std::uint32_t pgnOf(const IsoMessage& message);
 
-/// Human-readable name of a PGN ("GuidanceSystemCommand") or "PGN 0x...." for unknown ones.
+/// True if a message type of IsoMessage carries `pgn`.
+bool knownPgn(std::uint32_t pgn);
+
+/// kLength of the message type carrying `pgn`; nullopt for a PGN no type carries.
+std::optional<std::uint8_t> pgnLength(std::uint32_t pgn);
+
+/// The kName of the message type carrying `pgn` ("GuidanceSystemCommand"), or "PGN 0x...." for
+/// a PGN no type carries.
 std::string pgnName(std::uint32_t pgn);
+
+/// Decodes `payload` with the decode of the message type registered for `pgn`. nullopt with
+/// *problem set when no type carries the PGN or the type's decode refuses a value.
+std::optional<IsoMessage> decodePayload(std::uint32_t pgn, const Payload& payload, std::string* problem = nullptr);
 
 }  // namespace can
 }  // namespace tractor_coop

@@ -13,6 +13,7 @@
 #include "tractor_coop_core/coop/Observation.hpp"
 #include "tractor_coop_core/planning/Trajectory.hpp"
 #include "tractor_coop_nav/EmergencyStopLatch.hpp"
+#include "tractor_coop_nav/SpeedSourceSelector.hpp"
 
 namespace tractor_coop_nav {
 
@@ -23,13 +24,14 @@ struct NavigatorOptions {
   std::uint8_t ecu_address = tractor_coop::can::kTractorEcuAddress;  ///< PDU1 destination
   double pose_timeout = 0.5;        ///< s without a pose estimate before the navigator holds the tractor
   double robot_speed_limit = 0.97;  ///< m/s, sent as the speed limit of every speed command
+  SpeedSourceOptions speed_source;  ///< which of the ECU's speed reports is the speed (timeout)
   void validate() const;
 };
 
 /// What the navigator publishes about itself each cycle (ROS: TractorState).
 struct NavigatorState {
   tractor_coop::Pose2 pose;            ///< latest estimate
-  double speed = 0.0;                  ///< signed, m/s, wheel-based speed from the ECU
+  double speed = 0.0;                  ///< signed, m/s, from the ECU's speed report in use (speedSource())
   double curvature = 0.0;              ///< last commanded, 1/m
   int segment_index = -1;             ///< segment the navigator commands (leads the vehicle by the dead time)
   int vehicle_segment_index = -1;     ///< segment the vehicle itself is on (the observation's pass)
@@ -80,6 +82,9 @@ class Navigator {
   const tractor_coop::can::DecodeCounters& decodeCounters() const { return decoder_.counters(); }
   /// Time of the last frame from the ECU (s, tick clock); < 0 before the first.
   double lastEcuFrameTime() const { return last_ecu_frame_; }
+  /// Which of the ECU's speed reports gives state().speed (machine selected, ground-based,
+  /// wheel-based, in that order of preference, each while it reports).
+  const SpeedSourceSelector& speedSource() const { return speed_source_; }
 
  private:
   void readBus();
@@ -100,7 +105,7 @@ class Navigator {
   double pose_stamp_ = 0.0;
   double last_tick_ = 0.0;
   bool ticked_ = false;
-  double ecu_speed_ = 0.0;
+  SpeedSourceSelector speed_source_;
   bool coop_stop_ = false;
   std::string coop_reason_;
   std::string local_hold_;

@@ -33,7 +33,7 @@ install(TARGETS ${PROJECT_NAME} navigator
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(${PROJECT_NAME}_test test/closed_loop_can_test.cpp test/emergency_stop_test.cpp)
+  catkin_add_gtest(${PROJECT_NAME}_test test/closed_loop_can_test.cpp test/emergency_stop_test.cpp test/speed_source_test.cpp)
   target_link_libraries(${PROJECT_NAME}_test ${PROJECT_NAME} gtest_main)
   target_compile_definitions(${PROJECT_NAME}_test PRIVATE TRACTOR_COOP_REPO_DIR="${PROJECT_SOURCE_DIR}/../../..")
   target_compile_options(${PROJECT_NAME}_test PRIVATE -Wall -Wextra -Werror)

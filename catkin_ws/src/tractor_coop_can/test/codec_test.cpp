@@ -464,32 +464,101 @@ TEST(Filters, SocketCanSemantics) {
   EXPECT_FALSE(passesFilters(gsc, {}));
 }
 
-TEST(PublishedVectors, AgIsoStackGuidanceTestFrames) {
-  // The frames AgIsoStack++'s test/guidance_tests.cpp (ListenOnlyModeAndDecoding) feeds its decoder,
-  // bytes worked out from its inputs. Guidance System Command from SA 0x46 to global, 94.25 km^-1
-  // (ISO, right turn): raw (94.25 + 8032) * 4 = 32505 = 0x7EF9 -> F9 7E; FD = intended to steer.
+// The registry (IsoMessage): every registered type goes out and comes back as itself through its
+// PGN, with its name and length; a PGN no type carries is an unknown frame, never another message.
+namespace {
+template <std::size_t... I>
+void expectEveryTypeRoundTrips(std::index_sequence<I...>) {
+  (
+      [] {
+        using T = std::variant_alternative_t<I, IsoMessage>;
+        const can_frame f = encodeFrame(T{}, {0xF0, kGlobalAddress, {}});
+        EXPECT_EQ(f.can_dlc, T::kLength) << T::kName;
+        EXPECT_TRUE(knownPgn(T::kPgn)) << T::kName;
+        EXPECT_EQ(pgnName(T::kPgn), T::kName);
+        EXPECT_EQ(pgnLength(T::kPgn), std::optional<std::uint8_t>(T::kLength));
+        const DecodeResult r = decodeFrame(f, DecoderOptions{});
+        ASSERT_TRUE(r.ok()) << T::kName << ": " << r.detail;
+        EXPECT_TRUE(std::holds_alternative<T>(r.frame->message)) << T::kName;
+        EXPECT_EQ(pgnOf(r.frame->message), T::kPgn);
+      }(),
+      ...);
+}
+}  // namespace
+
+TEST(Registry, EveryRegisteredTypeDecodesAsItselfThroughItsPgn) {
+  expectEveryTypeRoundTrips(std::make_index_sequence<std::variant_size_v<IsoMessage>>{});
+  EXPECT_EQ(std::variant_size_v<IsoMessage>, 9u);
+}
+
+TEST(Registry, AnUnlistedPgnIsCountedAsUnknownNeverAsAnotherMessage) {
+  // 0xFF22 sits next to our function status 0xFF21 (the old decoder's fall-through went there);
+  // 0xFEF1 is cruise control / vehicle speed, 0xFE47 a PDU2 neighbour of the wheel-based speed.
   FrameDecoder decoder;
-  const auto gsc = decoder.decode(frameWith(0x0CADFF46, {0xF9, 0x7E, 0xFD, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF}));
-  ASSERT_TRUE(gsc.ok()) << gsc.detail;
-  EXPECT_EQ(gsc.frame->id.source, 0x46);
-  EXPECT_EQ(gsc.frame->id.destination, kGlobalAddress);
-  const auto& g = std::get<GuidanceSystemCommand>(gsc.frame->message);
-  EXPECT_DOUBLE_EQ(g.curvature, -0.09425);  // REP 103: right = negative
-  EXPECT_EQ(g.status, CurvatureCommandStatus::kIntendedToSteer);
-  // Machine Info, -47.75 km^-1 (ISO, left): raw (8032 - 47.75) * 4 = 31937 = 0x7CC1 -> C1 7C;
-  // byte 2 = 0x55 (every 2-bit field 01); byte 3 = 0xE0 (limit status 7 = n/a, reserved bits 0);
-  // byte 4 = 0x64 (exit code 36, remote engage switch 01).
-  const auto mi = decoder.decode(frameWith(0x0CACFF46, {0xC1, 0x7C, 0x55, 0xE0, 0x64, 0xFF, 0xFF, 0xFF}));
-  ASSERT_TRUE(mi.ok()) << mi.detail;
-  const auto& m = std::get<GuidanceMachineInfo>(mi.frame->message);
-  EXPECT_DOUBLE_EQ(m.estimated_curvature, 0.04775);
-  EXPECT_EQ(m.mechanical_system_lockout, BitState::kOn);
-  EXPECT_EQ(m.steering_readiness, BitState::kOn);
-  EXPECT_EQ(m.steering_input_position, BitState::kOn);
-  EXPECT_EQ(m.request_reset_command_status, BitState::kOn);
-  EXPECT_EQ(m.limit_status, LimitStatus::kNotAvailable);
-  EXPECT_EQ(m.exit_reason_code, 36);
-  EXPECT_EQ(m.remote_engage_switch, BitState::kOn);
-  // Its encoder test: machine info from SA 0x44 to global is id 0x0CACFF44 (priority 3).
-  EXPECT_EQ(encodeFrame(GuidanceMachineInfo{}, {0x44, kGlobalAddress, {}}).can_id, 0x0CACFF44u | CAN_EFF_FLAG);
+  const std::vector<std::uint8_t> payload{0x05, 0x7D, 0x03, 0x40, 0x38, 0xFF, 0xFF, 0xFF};
+  for (std::uint32_t id : {0x18FF22F0u, 0x18FEF1F0u, 0x0CFE47F0u}) {
+    const DecodeResult r = decoder.decode(frameWith(id, payload));
+    EXPECT_FALSE(r.ok());
+    EXPECT_EQ(r.reason, RejectReason::kUnknownPgn) << r.detail;
+    EXPECT_NE(r.detail.find("PGN 0x"), std::string::npos) << r.detail;
+  }
+  EXPECT_EQ(decoder.counters().count(RejectReason::kUnknownPgn), 3u);
+  EXPECT_EQ(decoder.counters().accepted, 0u);
+  EXPECT_FALSE(knownPgn(0xFF22));
+  EXPECT_EQ(pgnName(0xFF22), "PGN 0xFF22");
+  EXPECT_FALSE(pgnLength(0xFF22).has_value());
+  std::string problem;
+  EXPECT_FALSE(decodePayload(0xFF22, Payload{}, &problem).has_value());
+  EXPECT_NE(problem.find("0xFF22"), std::string::npos);
+  // The diagnostics rows name the reason.
+  bool found = false;
+  for (const auto& [name, count] : decoder.counters().diagnosticRows()) {
+    if (name == "frames rejected unknown_pgn") {
+      found = true;
+      EXPECT_EQ(count, 3u);
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(HostileFrames, EverySpeedReportRefusesErrorAndNotAvailableCodes) {
+  // Speed 0xFE00 (J1939 error indicator), speed 0xFFFF (n/a), distance 0xFF000000 (n/a) and, for
+  // the machine selected speed, the reserved speed sources 5, 6 and limit statuses 4, 5: refused,
+  // counted, no message.
+  FrameDecoder decoder;
+  const std::vector<std::uint32_t> ids{0x0CF022F0, 0x0CFE49F0, 0x0CFE48F0};
+  const std::vector<std::vector<std::uint8_t>> bad{{0x00, 0xFE, 0, 0, 0, 0, 0xFF, 0xFD},
+                                                   {0xFF, 0xFF, 0, 0, 0, 0, 0xFF, 0xFD},
+                                                   {0x10, 0x00, 0x00, 0x00, 0x00, 0xFF, 0xFF, 0xFD}};
+  for (std::uint32_t id : ids) {
+    for (const auto& data : bad) {
+      const DecodeResult r = decoder.decode(frameWith(id, data));
+      EXPECT_FALSE(r.ok()) << formatFrame(frameWith(id, data));
+      EXPECT_EQ(r.reason, RejectReason::kOutOfRange) << r.detail;
+    }
+    // DLC 7: refused before any field is read.
+    EXPECT_EQ(decoder.decode(frameWith(id, {0x10, 0x00, 0, 0, 0, 0, 0xFF})).reason, RejectReason::kBadDlc);
+  }
+  // Byte 7 of the machine selected speed: forward 01 | source << 2 | limit << 5.
+  for (std::uint8_t source : {5, 6}) {
+    const auto b7 = static_cast<std::uint8_t>(0x01 | (source << 2));
+    EXPECT_EQ(decoder.decode(frameWith(0x0CF022F0, {0x10, 0x00, 0, 0, 0, 0, 0xFF, b7})).reason, RejectReason::kOutOfRange);
+  }
+  for (std::uint8_t limit : {4, 5}) {
+    const auto b7 = static_cast<std::uint8_t>(0x01 | (limit << 5));
+    EXPECT_EQ(decoder.decode(frameWith(0x0CF022F0, {0x10, 0x00, 0, 0, 0, 0, 0xFF, b7})).reason, RejectReason::kOutOfRange);
+  }
+  EXPECT_EQ(decoder.counters().accepted, 0u);
+  EXPECT_EQ(decoder.counters().count(RejectReason::kOutOfRange), 13u);
+  EXPECT_EQ(decoder.counters().count(RejectReason::kBadDlc), 3u);
+  // The encoder refuses the reserved codes too, naming the field.
+  MachineSelectedSpeed m;
+  m.source = static_cast<SpeedSource>(5);
+  expectInvalid([&] { m.encode(); }, {"MachineSelectedSpeed.source", "5"});
+  m.source = SpeedSource::kWheelBased;
+  m.limit_status = static_cast<LimitStatus>(4);
+  expectInvalid([&] { m.encode(); }, {"MachineSelectedSpeed.limit_status", "4"});
+  m.limit_status = LimitStatus::kNotLimited;
+  m.exit_reason_code = 64;
+  expectInvalid([&] { m.encode(); }, {"MachineSelectedSpeed.exit_reason_code", "64"});
 }

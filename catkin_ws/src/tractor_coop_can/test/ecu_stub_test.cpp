@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <map>
+#include <optional>
 
 #include "tractor_coop_can/CanFrame.hpp"
 #include "tractor_coop_can/EcuStub.hpp"
@@ -179,6 +181,82 @@ TEST_F(EcuStubTest, BrakeAndFunctionCommands) {
   EXPECT_EQ(ecu_->functions().pto, BitState::kOn);
 }
 
+TEST_F(EcuStubTest, SendsTheConfiguredSpeedReportsAllWithThePlantSpeed) {
+  // A tractor with a radar: all three speed reports. (The fixture's default ECU sends the machine
+  // selected and the wheel-based speed only.)
+  EcuStubOptions o;
+  o.send_ground_based_speed = true;
+  ecu_ = std::make_unique<EcuStub>(*ecu_bus_, *plant_, o);
+  FrameDecoder nav_decoder(DecoderOptions{kNavigatorAddress, {kTractorEcuAddress}, {}});
+  int cycles = 0, matching = 0;
+  for (int i = 0; i < 600; ++i) {  // 6 s: standstill, then accelerating to 1 m/s
+    if (i % 10 == 0) sendCommands(0.0, 1.0);
+    ecu_->step(0.01);
+    std::optional<MachineSelectedSpeed> mss;
+    std::optional<GroundBasedSpeedDistance> ground;
+    std::optional<WheelBasedSpeedDistance> wheel;
+    can_frame f{};
+    while (nav_bus_->receive(f, 0ms)) {
+      const DecodeResult r = nav_decoder.decode(f);
+      ASSERT_TRUE(r.ok()) << r.detail;
+      if (const auto* m = std::get_if<MachineSelectedSpeed>(&r.frame->message)) mss = *m;
+      if (const auto* g = std::get_if<GroundBasedSpeedDistance>(&r.frame->message)) ground = *g;
+      if (const auto* w = std::get_if<WheelBasedSpeedDistance>(&r.frame->message)) wheel = *w;
+    }
+    if (!mss && !ground && !wheel) continue;
+    ++cycles;
+    ASSERT_TRUE(mss && ground && wheel) << "a status cycle without all three reports at cycle " << i;
+    EXPECT_EQ(mss->source, SpeedSource::kGroundBased);  // the ECU's choice with a radar
+    // The same plant speed and odometer at the same 1 mm/s, 1 mm resolution.
+    EXPECT_DOUBLE_EQ(mss->speed, wheel->speed);
+    EXPECT_DOUBLE_EQ(ground->speed, wheel->speed);
+    EXPECT_DOUBLE_EQ(mss->distance, wheel->distance);
+    EXPECT_DOUBLE_EQ(ground->distance, wheel->distance);
+    EXPECT_EQ(mss->direction, wheel->direction);
+    EXPECT_EQ(ground->direction, wheel->direction);
+    if (wheel->speed > 0.0) ++matching;
+    if (ecu_->holding()) {
+      EXPECT_EQ(mss->limit_status, LimitStatus::kOperatorLimited);
+    } else {
+      EXPECT_EQ(mss->limit_status, LimitStatus::kNotLimited);
+      EXPECT_EQ(mss->exit_reason_code, 0);
+    }
+  }
+  EXPECT_NEAR(cycles, 60, 1);
+  EXPECT_GT(matching, 20);  // it did move
+}
+
+TEST_F(EcuStubTest, DefaultSpeedReportsAreMachineSelectedAndWheelBased) {
+  FrameDecoder nav_decoder(DecoderOptions{kNavigatorAddress, {kTractorEcuAddress}, {}});
+  std::map<std::uint32_t, int> per_pgn;
+  for (int i = 0; i < 100; ++i) {
+    if (i % 10 == 0) sendCommands(0.0, 1.0);
+    ecu_->step(0.01);
+    can_frame f{};
+    while (nav_bus_->receive(f, 0ms)) {
+      const DecodeResult r = nav_decoder.decode(f);
+      ASSERT_TRUE(r.ok()) << r.detail;
+      ++per_pgn[pgnOf(r.frame->message)];
+      if (const auto* m = std::get_if<MachineSelectedSpeed>(&r.frame->message)) {
+        EXPECT_EQ(m->source, SpeedSource::kWheelBased);
+      }
+    }
+  }
+  EXPECT_NEAR(per_pgn[MachineSelectedSpeed::kPgn], 10, 1);
+  EXPECT_EQ(per_pgn[MachineSelectedSpeed::kPgn], per_pgn[WheelBasedSpeedDistance::kPgn]);
+  EXPECT_EQ(per_pgn.count(GroundBasedSpeedDistance::kPgn), 0u);
+}
+
+TEST_F(EcuStubTest, AnUnlistedPgnIsCountedAsUnknownAndNeverApplied) {
+  drive(3.0, 0.0, 1.0);
+  // From the navigator: PGN 0xFF22 carrying what would be a brake-on function command in 0xFF20.
+  nav_bus_->send(makeExtendedFrame(0x0CFF2280, {0x45, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF}));
+  ecu_->step(0.01);
+  EXPECT_EQ(ecu_->counters().count(RejectReason::kUnknownPgn), 1u);
+  EXPECT_NE(ecu_->functions().brake, BitState::kOn);
+  EXPECT_FALSE(ecu_->holding());
+}
+
 TEST(EcuStubOptions, Validate) {
   EcuStubOptions o;
   EXPECT_NO_THROW(o.validate("ecu"));
@@ -190,6 +268,12 @@ TEST(EcuStubOptions, Validate) {
   o = EcuStubOptions{};
   o.ecu_address = 0xFF;
   EXPECT_THROW(o.validate("ecu"), InvalidInput);
+  o = EcuStubOptions{};
+  o.send_machine_selected_speed = false;
+  o.send_wheel_based_speed = false;
+  EXPECT_THROW(o.validate("ecu"), InvalidInput);  // no speed report at all
+  o.send_ground_based_speed = true;
+  EXPECT_NO_THROW(o.validate("ecu"));
 }
 
 namespace {

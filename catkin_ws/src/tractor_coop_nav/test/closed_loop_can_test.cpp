@@ -27,6 +27,8 @@ struct DriveResult {
   double time = 0.0;
   std::map<std::uint32_t, std::uint64_t> sent, received;
   std::uint64_t ecu_rejected = 0;
+  tractor_coop_nav::SpeedSource speed_source = tractor_coop_nav::SpeedSource::kNone;
+  std::uint64_t speed_source_switches = 0;
 };
 
 DriveResult drive(const std::string& bus_name) {
@@ -85,6 +87,8 @@ DriveResult drive(const std::string& bus_name) {
   run.sent = nav.sentPerPgn();
   run.received = nav.receivedPerPgn();
   run.ecu_rejected = ecu.counters().totalRejected();
+  run.speed_source = nav.speedSource().current();
+  run.speed_source_switches = nav.speedSource().switches();
   nav_bus.shutdown();
   ecu_bus.shutdown();
   return run;
@@ -107,6 +111,10 @@ TEST(NavigatorOverCan, DrivesPassUTurnPassThroughTheBus) {
   EXPECT_GE(run.received.at(can::GuidanceMachineInfo::kPgn), ticks - 2);
   EXPECT_GE(run.received.at(can::WheelBasedSpeedDistance::kPgn), ticks - 2);
   EXPECT_EQ(run.ecu_rejected, 0u);
+  // The speed came from the ECU's Machine Selected Speed all along (one switch: none -> it).
+  EXPECT_EQ(run.speed_source, tractor_coop_nav::SpeedSource::kMachineSelected);
+  EXPECT_EQ(run.speed_source_switches, 1u);
+  EXPECT_GE(run.received.at(can::MachineSelectedSpeed::kPgn), ticks - 2);
   std::printf("closed loop over CAN: %.1f s, lateral RMS %.4f m, mean |e| %.4f m, %llu guidance frames\n", run.time,
               run.rms_pass, run.mean_abs_pass,
               static_cast<unsigned long long>(run.sent.at(can::GuidanceSystemCommand::kPgn)));

@@ -19,4 +19,5 @@
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
+  <test_depend>diagnostic_msgs</test_depend>
 </package>

@@ -8,6 +8,7 @@ import unittest
 
 import rospy
 import rostest
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 from tractor_coop_msgs.msg import TractorState
 
@@ -17,7 +18,7 @@ sys.path.insert(0, os.path.join(REPO, "scripts", "lib"))
 from check_util import wait_ros as wait_for  # noqa: E402
 
 PGNS = {0xAD00: "GuidanceSystemCommand", 0xFD43: "MachineSelectedSpeedCommand",
-        0xAC00: "GuidanceMachineInfo", 0xFE48: "WheelBasedSpeedDistance"}
+        0xAC00: "GuidanceMachineInfo", 0xF022: "MachineSelectedSpeed", 0xFE48: "WheelBasedSpeedDistance"}
 
 
 def pgn_of(can_id):
@@ -34,6 +35,15 @@ class DriveCheck(unittest.TestCase):
         self.sq, self.abs_sum, self.n = 0.0, 0.0, 0
         rospy.Subscriber("/rt1/state", TractorState, self.on_state, queue_size=100)
         rospy.Subscriber("/rt1/ground_truth/pose", PoseStamped, self.on_truth, queue_size=100)
+        self.speed_sources = set()  # the navigator's CAN status "speed source" values seen
+        rospy.Subscriber("/diagnostics", DiagnosticArray, self.on_diagnostics, queue_size=100)
+
+    def on_diagnostics(self, m):
+        for status in m.status:
+            values = {kv.key: kv.value for kv in status.values}
+            if "speed source" in values:
+                with self.lock:
+                    self.speed_sources.add(values["speed source"])
 
     def on_state(self, m):
         with self.lock:
@@ -82,6 +92,13 @@ class DriveCheck(unittest.TestCase):
         rospy.loginfo("frames per PGN: %s", {PGNS.get(k, hex(k)): v for k, v in counts.items()})
         for pgn, name in PGNS.items():
             self.assertGreater(counts.get(pgn, 0), 1000, "too few %s frames" % name)
+        # The ECU stub sends the machine selected speed: the navigator's speed source in /diagnostics
+        # (it may say "none" before the first report).
+        with self.lock:
+            sources = set(self.speed_sources)
+        rospy.loginfo("speed sources in /diagnostics: %s", sorted(sources))
+        self.assertIn("machine_selected", sources)
+        self.assertLessEqual(sources, {"none", "machine_selected"})
 
 
 if __name__ == "__main__":

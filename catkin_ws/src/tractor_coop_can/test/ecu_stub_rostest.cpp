@@ -22,6 +22,7 @@ struct Navigator {
   geometry_msgs::PoseStamped truth, gnss;
   int truth_count = 0, gnss_count = 0;
   std::optional<WheelBasedSpeedDistance> wheel;
+  std::optional<MachineSelectedSpeed> selected;
   std::optional<GuidanceMachineInfo> info;
   std::optional<tractor_coop_msgs::EcuStatus> status;
   double curvature = 0.0, speed = 0.0;
@@ -39,6 +40,7 @@ struct Navigator {
       const DecodeResult r = decoder.decode(f);
       if (!r.ok()) continue;
       if (const auto* w = std::get_if<WheelBasedSpeedDistance>(&r.frame->message)) wheel = *w;
+      if (const auto* m = std::get_if<MachineSelectedSpeed>(&r.frame->message)) selected = *m;
       if (const auto* i = std::get_if<GuidanceMachineInfo>(&r.frame->message)) info = *i;
     }
   }
@@ -86,6 +88,11 @@ TEST(EcuStubNode, DrivesFromCanCommandsAndStopsWhenTheyStop) {
   EXPECT_EQ(nav.truth.header.frame_id, "map");
   ASSERT_TRUE(nav.info.has_value());
   EXPECT_EQ(nav.info->steering_readiness, BitState::kOff);  // holding: no commands yet
+  // The machine selected speed (default on, source wheel-based: no radar) says why it does not move.
+  ASSERT_TRUE(nav.selected.has_value());
+  EXPECT_EQ(nav.selected->source, SpeedSource::kWheelBased);
+  EXPECT_EQ(nav.selected->exit_reason_code, 5);  // remote command timeout
+  EXPECT_EQ(nav.selected->limit_status, LimitStatus::kOperatorLimited);
 
   // Left turn at 1 m/s: after the 1.8 s dead time the tractor moves forward and to the left.
   nav.curvature = 0.1;
@@ -96,6 +103,7 @@ TEST(EcuStubNode, DrivesFromCanCommandsAndStopsWhenTheyStop) {
   EXPECT_NEAR(nav.gnss.pose.position.x, nav.truth.pose.position.x, 0.5);  // RTK noise 2.5 cm, 0.1 s apart
   ASSERT_TRUE(nav.wheel.has_value());
   EXPECT_GT(nav.wheel->speed, 0.1);
+  EXPECT_GT(nav.selected->speed, 0.1);
   EXPECT_EQ(nav.info->steering_readiness, BitState::kOn);
   ASSERT_TRUE(nav.runUntil([&] { return !nav.status->holding; }, 10.0));
   EXPECT_FALSE(nav.status->commands_lost);

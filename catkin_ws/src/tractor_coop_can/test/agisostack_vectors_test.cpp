@@ -249,7 +249,12 @@ TEST(AgIsoStackVectors, OutOfRangeValuesAreRefusedWhereThePeerClampsOrSendsZero)
   // +-8032 km^-1 to the end of the range. We throw, naming the field and the value.
   MachineSelectedSpeed mss;
   mss.speed = 65.534;
-  EXPECT_THROW(mss.encode(), InvalidInput);
+  try {
+    mss.encode();
+    ADD_FAILURE() << "65.534 m/s encoded";
+  } catch (const InvalidInput& e) {
+    EXPECT_STREQ(e.what(), "MachineSelectedSpeed.speed = 65.534: outside the encodable range [0, 64.255]");
+  }
   mss.speed = 1.0;
   mss.distance = 4211081.216;
   EXPECT_THROW(mss.encode(), InvalidInput);

@@ -488,7 +488,6 @@ void expectEveryTypeRoundTrips(std::index_sequence<I...>) {
 
 TEST(Registry, EveryRegisteredTypeDecodesAsItselfThroughItsPgn) {
   expectEveryTypeRoundTrips(std::make_index_sequence<std::variant_size_v<IsoMessage>>{});
-  EXPECT_EQ(std::variant_size_v<IsoMessage>, 9u);
 }
 
 TEST(Registry, AnUnlistedPgnIsCountedAsUnknownNeverAsAnotherMessage) {

@@ -210,14 +210,7 @@ int main(int argc, char** argv) {
       for (const auto& [name, count] : navigator.decodeCounters().diagnosticRows()) stat.add(name, count);
       stat.add("ECU status age s", age);
       // The speed report in use (machine selected > ground-based > wheel-based while reporting).
-      stat.add("speed source", tractor_coop_nav::speedSourceName(speed.current()));
-      stat.add("speed source switches", speed.switches());
-      for (const auto source : {tractor_coop_nav::SpeedSource::kMachineSelected, tractor_coop_nav::SpeedSource::kGroundBased,
-                                tractor_coop_nav::SpeedSource::kWheelBased}) {
-        const std::string n = tractor_coop_nav::speedSourceName(source);
-        stat.add("speed " + n + " age s", speed.age(source, t));
-        stat.add("speed " + n + " refused", speed.refused(source));
-      }
+      for (const auto& [name, value] : speed.diagnosticRows(t)) stat.add(name, value);
     });
     updater.add("emergency stop", [&](diagnostic_updater::DiagnosticStatusWrapper& stat) {
       const tractor_coop_nav::EmergencyStopLatch& l = navigator.emergencyStopLatch();

@@ -1,5 +1,7 @@
 #include "tractor_coop_nav/SpeedSourceSelector.hpp"
 
+#include <cstdio>
+
 #include "tractor_coop_core/common/Validate.hpp"
 
 namespace tractor_coop_nav {
@@ -70,6 +72,20 @@ std::uint64_t SpeedSourceSelector::refused(SpeedSource source) const { return ch
 double SpeedSourceSelector::age(SpeedSource source, double now) const {
   const Channel& c = channel(source);
   return c.stamp < 0.0 ? -1.0 : now - c.stamp;
+}
+
+std::vector<std::pair<std::string, std::string>> SpeedSourceSelector::diagnosticRows(double now) const {
+  std::vector<std::pair<std::string, std::string>> rows{{"speed source", speedSourceName(current_)},
+                                                        {"speed source switches", std::to_string(switches_)}};
+  for (std::size_t i = 0; i < kSpeedSourceCount; ++i) {
+    const auto source = static_cast<SpeedSource>(i);
+    const std::string name = speedSourceName(source);
+    char age[32];
+    std::snprintf(age, sizeof(age), "%.3f", this->age(source, now));
+    rows.emplace_back("speed " + name + " age s", age);
+    rows.emplace_back("speed " + name + " refused", std::to_string(channels_[i].refused));
+  }
+  return rows;
 }
 
 }  // namespace tractor_coop_nav

@@ -81,6 +81,14 @@ TEST(SpeedSourceSelector, FallsBackWhileASourceIsSilentAndReturnsWhenItReports) 
   EXPECT_DOUBLE_EQ(s.speed(), 2.0);
   // none -> MSS, MSS -> ground, ground -> wheel, wheel -> none, none -> MSS.
   EXPECT_EQ(s.switches(), 5u);
+  // What /diagnostics shows.
+  const auto rows = s.diagnosticRows(t);
+  ASSERT_EQ(rows.size(), 8u);
+  EXPECT_EQ(rows[0], (std::pair<std::string, std::string>{"speed source", "machine_selected"}));
+  EXPECT_EQ(rows[1], (std::pair<std::string, std::string>{"speed source switches", "5"}));
+  EXPECT_EQ(rows[2], (std::pair<std::string, std::string>{"speed machine_selected age s", "0.000"}));
+  EXPECT_EQ(rows[4].first, "speed ground_based age s");
+  EXPECT_EQ(rows[7], (std::pair<std::string, std::string>{"speed wheel_based refused", "0"}));
 }
 
 TEST(SpeedSourceSelector, ASpeedWithoutADirectionIsRefusedAndKeepsNoSourcePresent) {

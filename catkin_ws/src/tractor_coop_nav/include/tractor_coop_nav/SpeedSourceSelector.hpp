@@ -3,6 +3,8 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tractor_coop_can/IsoMessages.hpp"
 
@@ -56,6 +58,10 @@ class SpeedSourceSelector {
   /// Age at `now` of the newest accepted sample of `source` (s); < 0 before the first.
   double age(SpeedSource source, double now) const;
   const SpeedSourceOptions& options() const { return options_; }
+  /// (name, value) rows for a diagnostics status at time `now`: "speed source" (the name of
+  /// current()), "speed source switches", and per source "speed <name> age s" (-1 before its first
+  /// report) and "speed <name> refused".
+  std::vector<std::pair<std::string, std::string>> diagnosticRows(double now) const;
 
  private:
   struct Channel {

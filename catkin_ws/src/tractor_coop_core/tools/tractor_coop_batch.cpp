@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -104,6 +105,19 @@ int main(int argc, char** argv) {
     if (m.mode == "formation")
       std::cout << ", E_w " << m.efficiency_improvement << ", min zone " << m.min_zone_distance << " m";
     std::cout << (m.failure.empty() ? "" : ", FAILED: " + m.failure) << "\n";
+    if (m.mode == "formation" && !std::isnan(m.single_total_time)) {
+      // Both efficiency definitions, against the scenario's own baseline and the best single plan.
+      const auto pct = [](double v) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.1f %%", 100.0 * v);
+        return std::isnan(v) ? std::string("n/a") : std::string(buf);
+      };
+      std::cout << "  against the scenario's single baseline (" << m.single_total_time << " s): E_w = T_one / T_fleet - 1 = "
+                << pct(m.efficiency_improvement) << ", per robot T_one / (N T_fleet) = " << pct(m.efficiency_per_robot) << "\n"
+                << "  against the best single-tractor plan (" << (m.best_single_plan.empty() ? "none" : m.best_single_plan)
+                << ", " << m.best_single_total_time << " s): E_w = " << pct(m.efficiency_improvement_best)
+                << ", per robot = " << pct(m.efficiency_per_robot_best) << "\n";
+    }
     const bool ok = m.failure.empty() && !m.collision && !m.deadlock && m.coverage_ok && !m.limit_violated_moving;
     return ok ? 0 : 1;
   } catch (const tractor_coop::InvalidInput& e) {

@@ -322,13 +322,58 @@ RunResult runScenario(const ScenarioOptions& sc) {
   return result;
 }
 
+std::vector<SinglePlanCandidate> singlePlanCandidates(const ScenarioOptions& scenario) {
+  const auto name = [](const PlanOptions& p) {
+    std::string n = p.order == PlanOptions::Order::Adjacent || p.skip == 0 ? "adjacent" : "skip" + std::to_string(p.skip);
+    if (p.turn_type == PlanOptions::TurnChoice::UTurn9) n += " (u_turn)";
+    if (p.turn_type == PlanOptions::TurnChoice::Forward) n += " (forward)";
+    return n;
+  };
+  std::vector<SinglePlanCandidate> out{{name(scenario.baseline_plan), scenario.baseline_plan}};
+  for (int k = 0; k <= kMaxBaselineSkip; ++k) {
+    PlanOptions p = scenario.baseline_plan;
+    p.order = k == 0 ? PlanOptions::Order::Adjacent : PlanOptions::Order::Skip;
+    p.skip = k == 0 ? 1 : k;
+    p.turn_type = PlanOptions::TurnChoice::Auto;
+    const std::string n = name(p);
+    if (std::none_of(out.begin(), out.end(), [&](const SinglePlanCandidate& c) { return c.name == n; }))
+      out.push_back({n, p});
+  }
+  return out;
+}
+
 RunResult runWithBaseline(const ScenarioOptions& scenario) {
   RunResult r = runScenario(scenario);
-  if (scenario.mode == ScenarioOptions::Mode::Formation && scenario.sim.baseline) {
-    const RunResult single = runScenario(scenario.singleBaseline());
-    r.metrics.single_total_time = single.metrics.total_time;
-    if (single.metrics.failure.empty() && r.metrics.total_time > 0.0)
-      r.metrics.efficiency_improvement = single.metrics.total_time / r.metrics.total_time - 1.0;
+  if (scenario.mode != ScenarioOptions::Mode::Formation || !scenario.sim.baseline) return r;
+  RunMetrics& m = r.metrics;
+  constexpr double kRobots = 2.0;
+  const bool timed = m.total_time > 0.0;
+  bool first = true;
+  for (const SinglePlanCandidate& c : singlePlanCandidates(scenario)) {
+    ScenarioOptions single = scenario.singleBaseline();
+    single.plan = c.plan;
+    RunMetrics s;
+    try {
+      s = runScenario(single).metrics;
+    } catch (const InvalidInput&) {
+      if (first) throw;  // the scenario's own baseline must plan; another order may not fit the field
+      continue;
+    }
+    const bool ok = s.failure.empty() && s.coverage_ok;
+    if (first) {
+      m.single_total_time = s.total_time;
+      if (s.failure.empty() && timed) {
+        m.efficiency_improvement = s.total_time / m.total_time - 1.0;
+        m.efficiency_per_robot = s.total_time / (kRobots * m.total_time);
+      }
+      first = false;
+    }
+    if (ok && timed && !(s.total_time >= m.best_single_total_time)) {
+      m.best_single_plan = c.name;
+      m.best_single_total_time = s.total_time;
+      m.efficiency_improvement_best = s.total_time / m.total_time - 1.0;
+      m.efficiency_per_robot_best = s.total_time / (kRobots * m.total_time);
+    }
   }
   return r;
 }

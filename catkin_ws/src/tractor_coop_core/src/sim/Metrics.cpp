@@ -89,6 +89,13 @@ void writeMetricsJson(std::ostream& out, const RunMetrics& m) {
   out << "  \"turns\": " << m.turns << ",\n";
   out << "  \"single_total_time\": " << num(m.single_total_time) << ",\n";
   out << "  \"efficiency_improvement\": " << num(m.efficiency_improvement) << ",\n";
+  if (m.mode == "formation") {
+    out << "  \"efficiency_per_robot\": " << num(m.efficiency_per_robot) << ",\n";
+    out << "  \"best_single_plan\": " << str(m.best_single_plan) << ",\n";
+    out << "  \"best_single_total_time\": " << num(m.best_single_total_time) << ",\n";
+    out << "  \"efficiency_improvement_best\": " << num(m.efficiency_improvement_best) << ",\n";
+    out << "  \"efficiency_per_robot_best\": " << num(m.efficiency_per_robot_best) << ",\n";
+  }
   out << "  \"min_antenna_distance\": " << num(m.min_antenna_distance) << ",\n";
   out << "  \"min_antenna_distance_time\": " << num(m.min_antenna_distance_time) << ",\n";
   out << "  \"min_base_distance\": " << num(m.min_base_distance) << ",\n";

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "tractor_coop_core/common/Validate.hpp"
+#include "tractor_coop_core/sim/PassClearance.hpp"
 
 namespace tractor_coop {
 namespace {
@@ -104,6 +105,16 @@ void ScenarioOptions::validate() const {
   if (plan.min_turn_radius < r_vehicle)
     failInput("plan.min_turn_radius", formatValue(plan.min_turn_radius),
               "is below the tractors' minimum turning radius " + formatValue(r_vehicle) + " m");
+  if (mode == Mode::Formation) {
+    // One spacing: RT2 starts planner.longitudinal_spacing behind RT1 and formation control keeps
+    // formation.set_spacing (checked against Eq. 17); a start closer than that is not checked by it.
+    const double d = formation.set_spacing;
+    if (!(std::fabs(plan.longitudinal_spacing - d) <= 1e-9 * std::max(1.0, d)))
+      failInput("planner.longitudinal_spacing", formatValue(plan.longitudinal_spacing),
+                "must equal formation.set_spacing, range [" + formatValue(d) + ", " + formatValue(d) +
+                    "] m (RT2 starts this far behind RT1; leave the key out to take formation.set_spacing)");
+    checkPassClearance(planFormation(field, plan), cooperation, rt1.footprint, rt2.footprint);
+  }
 }
 
 ScenarioOptions ScenarioOptions::fromFile(const std::string& file, const std::string& config_dir) {

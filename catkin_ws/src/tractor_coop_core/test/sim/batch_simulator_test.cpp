@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "tractor_coop_core/sim/BatchSimulator.hpp"
 
@@ -77,6 +78,33 @@ TEST(BatchSimulator, BaselineGivesTheEfficiency) {
   const RunResult single = runScenario(s.singleBaseline());
   EXPECT_EQ(r.metrics.single_total_time, single.metrics.total_time);
   EXPECT_DOUBLE_EQ(r.metrics.efficiency_improvement, single.metrics.total_time / r.metrics.total_time - 1.0);
+}
+
+// The honest baseline: the best single-tractor plan among the orders the planner offers is never
+// slower than the scenario's own (adjacent) baseline, and both efficiency definitions are filled.
+TEST(BatchSimulator, BestSinglePlanIsTheFastestCandidate) {
+  const ScenarioOptions s = load("adjacent_rectangle");
+  const RunMetrics m = runWithBaseline(s).metrics;
+  const std::vector<SinglePlanCandidate> candidates = singlePlanCandidates(s);
+  ASSERT_GE(candidates.size(), 2u);
+  EXPECT_EQ(candidates.front().name, "adjacent");
+  double fastest = 1e300;
+  std::string fastest_name;
+  for (const SinglePlanCandidate& c : candidates) {
+    ScenarioOptions single = s.singleBaseline();
+    single.plan = c.plan;
+    const RunMetrics r = runScenario(single).metrics;
+    if (r.failure.empty() && r.coverage_ok && r.total_time < fastest) {
+      fastest = r.total_time;
+      fastest_name = c.name;
+    }
+  }
+  EXPECT_EQ(m.best_single_plan, fastest_name);
+  EXPECT_EQ(m.best_single_total_time, fastest);
+  EXPECT_LE(m.best_single_total_time, m.single_total_time);
+  EXPECT_DOUBLE_EQ(m.efficiency_improvement_best, fastest / m.total_time - 1.0);
+  EXPECT_DOUBLE_EQ(m.efficiency_per_robot, m.single_total_time / (2.0 * m.total_time));
+  EXPECT_DOUBLE_EQ(m.efficiency_per_robot_best, fastest / (2.0 * m.total_time));
 }
 
 TEST(BatchSimulator, WaitsAreCountedPerTurnAndAddUp) {

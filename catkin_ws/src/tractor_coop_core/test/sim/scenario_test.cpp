@@ -5,6 +5,7 @@
 #include <string>
 
 #include "tractor_coop_core/common/Validate.hpp"
+#include "tractor_coop_core/common/YamlRead.hpp"
 #include "tractor_coop_core/sim/Metrics.hpp"
 #include "tractor_coop_core/sim/Scenario.hpp"
 
@@ -102,6 +103,47 @@ TEST(Scenario, ErrorsNameTheParameter) {
                           "tractors: {rt1: tractors/rt1.yaml, rt2: tractors/rt2.yaml}\n")
                 .find("single mode"),
             std::string::npos);
+}
+
+// One spacing: RT2's planned start offset must be the spacing formation control keeps (a 2 m start
+// with a 12 m set spacing was accepted and the bodies touched at the start).
+TEST(Scenario, StartSpacingMustEqualTheSetSpacing) {
+  for (const char* bad : {"2", "0", "12.5"}) {
+    SCOPED_TRACE(bad);
+    const std::string e = expectInvalid(std::string(kGood) + "formation: {set_spacing: 12.0}\nplanner: {longitudinal_spacing: " + bad + "}\n");
+    EXPECT_NE(e.find("planner.longitudinal_spacing = " + std::string(bad) + ": must equal formation.set_spacing, range [12, 12] m"),
+              std::string::npos) << e;
+  }
+  EXPECT_NO_THROW(ScenarioOptions::fromYaml(YamlReader(YAML::Load(std::string(kGood) + "formation: {set_spacing: 15}\n"
+                                                                  "planner: {longitudinal_spacing: 15}\n"), ""),
+                                            kRepo + "/config", kRepo + "/config"));
+}
+
+// The pass-by check: configurations whose zones cannot pass each other after a turn are refused at
+// load, naming the key, its value, the distance and the range.
+TEST(Scenario, PassByTooNarrowIsRefusedWithTheNumbers) {
+  // The paper's 2.2 m swaths with the circle model: RT1's next pass 6.6 m from RT2's, radii 6.708 m.
+  const std::string circle = expectInvalid(std::string(kGood) + "cooperation: {safety_model: circle}\n");
+  EXPECT_NE(circle.find("cooperation.safety_model = circle: after turn 1 (formation pass 1 -> 2)"), std::string::npos)
+      << circle;
+  EXPECT_NE(circle.find("6.600 m away"), std::string::npos) << circle;
+  EXPECT_NE(circle.find("[6.908, inf) m"), std::string::npos) << circle;
+  EXPECT_NE(circle.find("swaths of at least 2.303 m"), std::string::npos) << circle;
+  // Skip 1 on 8 swaths with RT1 on the high-y side: the jump 3 -> 2 puts RT1's next swath beside RT2's.
+  const std::string skip = expectInvalid(
+      "name: t\nfield: {type: rectangle, row_length: 100.0, swaths: 8, swath_width: 2.2, headland_depth: 7.0}\n"
+      "tractors: {rt1: tractors/rt1.yaml, rt2: tractors/rt2.yaml}\n"
+      "planner: {order: skip, skip: 1, turn_type: u_turn, formation_side: fixed}\n");
+  EXPECT_NE(skip.find("planner.order = skip (skip 1, formation_side fixed): after turn 2 (formation pass 3 -> 2)"),
+            std::string::npos) << skip;
+  EXPECT_NE(skip.find("2.200 m away"), std::string::npos) << skip;
+  EXPECT_NE(skip.find("[3.000, inf) m"), std::string::npos) << skip;
+  // The same field with RT1 on the inside of the turns passes 4.4 m away: accepted.
+  EXPECT_NO_THROW(ScenarioOptions::fromYaml(
+      YamlReader(YAML::Load("name: t\nfield: {type: rectangle, row_length: 100.0, swaths: 8, swath_width: 2.2, headland_depth: 7.0}\n"
+                            "tractors: {rt1: tractors/rt1.yaml, rt2: tractors/rt2.yaml}\n"
+                            "planner: {order: skip, skip: 1, turn_type: u_turn, formation_side: inner}\n"), ""),
+      kRepo + "/config", kRepo + "/config"));
 }
 
 TEST(Metrics, JsonIsPlainAndNullForMissing) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "tractor_coop_core/sim/Metrics.hpp"
@@ -22,8 +23,27 @@ struct RunResult {
 /// invalid options throw InvalidInput.
 RunResult runScenario(const ScenarioOptions& scenario);
 
+/// One single-tractor plan a formation run is compared against: its name and planner options.
+struct SinglePlanCandidate {
+  std::string name;  ///< "adjacent", "skip2", ... ("(u_turn)" / "(forward)" appended for a fixed turn type)
+  PlanOptions plan;
+};
+
+/// Largest skip the best-baseline search tries: skip k turns over k + 1 swaths; from 2 r / w - 1
+/// swaths on (w the swath width, r the turn radius) every turn is forward, a wider jump only adds
+/// headland driving.
+constexpr int kMaxBaselineSkip = 4;
+
+/// The single plans of the field a fleet run is judged against: the scenario's baseline plan first,
+/// then the adjacent order and skip 1..kMaxBaselineSkip with the planner's own turn choice (auto),
+/// each once.
+std::vector<SinglePlanCandidate> singlePlanCandidates(const ScenarioOptions& scenario);
+
 /// runScenario, then (formation mode with sim.baseline) the single-tractor baseline of the same
-/// field, filling single_total_time and efficiency_improvement (E_w = T_one / T_two - 1).
+/// field, filling single_total_time and efficiency_improvement (E_w = T_one / T_two - 1, against the
+/// scenario's baseline plan: the paper's adjacent single run) and efficiency_per_robot; and every
+/// singlePlanCandidates plan, filling best_single_plan, best_single_total_time and the two
+/// efficiencies against the fastest one that completed.
 RunResult runWithBaseline(const ScenarioOptions& scenario);
 
 /// RT1's park-out length in m (SimOptions::park_out): in formation mode sim.park_out when >= 0,

@@ -61,6 +61,14 @@ struct RunMetrics {
   // Efficiency against the single-tractor run of the same field (formation only).
   double single_total_time = std::numeric_limits<double>::quiet_NaN();  ///< s, T_one
   double efficiency_improvement = std::numeric_limits<double>::quiet_NaN();  ///< E_w = T_one / T_two - 1
+  /// Per robot, T_one / (N T_fleet) with N = 2 (limit 100 %; the multi-robot literature's figure).
+  double efficiency_per_robot = std::numeric_limits<double>::quiet_NaN();
+  // The same against the best single-tractor plan among the orders the planner offers (the
+  // baseline above is the scenario's own baseline plan, the paper's adjacent single run).
+  std::string best_single_plan;  ///< which plan that was ("adjacent", "skip3", ...), "" if none ran
+  double best_single_total_time = std::numeric_limits<double>::quiet_NaN();      ///< s
+  double efficiency_improvement_best = std::numeric_limits<double>::quiet_NaN();  ///< T_best / T_two - 1
+  double efficiency_per_robot_best = std::numeric_limits<double>::quiet_NaN();    ///< T_best / (N T_two)
 };
 
 /// One recorded instant of a run (every `record_every` steps), for the CSV and the plots.

@@ -6,10 +6,10 @@ rectangle models, adjacent, skip 1 and skip 2 orders, noise seeds 1-3), runs tra
 each and checks the one rule every accepted configuration must keep: the run is either refused at
 load (exit 2, a message naming the key and its value) or it finishes with no collision, no
 deadlock, the zone limit kept while both move and every swath worked once (exit 0). The efficiency
-against the best single-tractor plan must be <= 100 % (two tractors cannot more than halve the
-time of the best single plan); a row above is flagged and explained in the report.
+against the best single-tractor plan must be <= 100 %; a row above is flagged, and passes only when
+the one headland turn the pair saves over one tractor accounts for it (explain_above_limit).
 
-usage: scenario_sweep.py JUNIT.xml [--runs N] [--seed S] [--jobs J] [--keep DIR] [--table FILE]
+usage: scenario_sweep.py JUNIT.xml [--runs N] [--seed S] [--jobs J] [--keep DIR] [--table FILE] [--batch EXE]
 """
 import argparse
 import concurrent.futures
@@ -151,6 +151,25 @@ def best_efficiency(m):
     return v if isinstance(v, (int, float)) else None
 
 
+WORK_SPEED = 3.0 / 3.6  # m/s on the passes (the planner's default, as in every sweep scenario)
+
+
+def explain_above_limit(r):
+    """(explained, text) for an accepted row with E_w against the best single plan above 100 %.
+
+    With P swaths one tractor drives P - 1 headland turns, the pair 2 (P / 2 - 1) = P - 2 in total:
+    one turn fewer. So two tractors may take less than half the best single time by up to one
+    turn of that plan; the mean turn of the single plan is its time less the P passes, over P - 1."""
+    m = r["metrics"]
+    p = r["swaths"]
+    t_best, t_pair = m["best_single_total_time"], m["total_time"]
+    excess = t_best - 2.0 * t_pair
+    t_turn = (t_best - p * r["row_length"] / WORK_SPEED) / (p - 1)
+    text = ("%d swaths: one tractor turns %d times, the pair %d times in total; the turn it saves (%.1f s in %s) "
+            "exceeds its %.1f s below half the single time" % (p, p - 1, p - 2, t_turn, m["best_single_plan"], excess))
+    return excess <= t_turn, text
+
+
 def describe(r):
     return "row %.1f m, %d swaths of %.1f m, spacing %.1f m, %s, %s%s, seed %d" % (
         r["row_length"], r["swaths"], r["swath_width"], r["spacing"], r["model"], r["order"],
@@ -165,9 +184,10 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--keep", default="", help="keep the case directories here")
     ap.add_argument("--table", default="", help="write every row as JSON lines here")
+    ap.add_argument("--batch", default="", help="tractor_coop_batch to run (default: the built one)")
     a = ap.parse_args()
     report = Report("scenario_sweep", a.junit)
-    batch = tool("tractor_coop_core", "tractor_coop_batch")
+    batch = a.batch or tool("tractor_coop_core", "tractor_coop_batch")
     if not batch:
         report.check("setup", False, "tractor_coop_batch is not built")
         report.write()
@@ -193,20 +213,25 @@ def main():
             worst = r
         report.check("case%03d %s" % (r["index"], describe(r)), verdict != "FAIL", why + " (" + r["file"] + ")")
         if verdict == "ok":
-            ok_e = e_best is not None and e_best <= 1.0 + 1e-9
-            report.check("case%03d E_w vs best single plan <= 100 %%" % r["index"], ok_e,
-                         "E_w %s against %s: two tractors more than halve the best single plan's time; "
-                         "the single plans offered are the adjacent and skip orders, one of them must be "
-                         "at least as good as half the pair's" % (
-                             "n/a" if e_best is None else "%.1f %%" % (100 * e_best),
-                             r["metrics"].get("best_single_plan", "?")))
+            name = "case%03d E_w vs best single plan <= 100 %%" % r["index"]
+            if e_best is None:
+                report.check(name, False, "no E_w against the best single plan in the metrics")
+            elif e_best > 1.0:
+                explained, text = explain_above_limit(r)
+                r["explanation"] = text
+                print("FLAGGED case%03d: E_w %.1f %% against %s: %s" % (r["index"], 100 * e_best,
+                                                                       r["metrics"]["best_single_plan"], text))
+                report.check(name + " (flagged: above, explained)", explained,
+                             "E_w %.1f %% not explained by the turn the pair saves: %s" % (100 * e_best, text))
+            else:
+                report.check(name, True, "")
     print("\n%-8s %5s" % ("outcome", "runs"))
     for k in ("ok", "refused", "FAIL"):
         print("%-8s %5d" % (k, counts[k]))
     refusals = {}
     for r in rows:
         if r["verdict"] == "refused":
-            key = re.sub(r" = .*", "", r["why"].split(": ")[-2] if ": " in r["why"] else r["why"])
+            key = r["why"].split(": ", 1)[-1].split(" = ", 1)[0]
             refusals[key] = refusals.get(key, 0) + 1
     for k, n in sorted(refusals.items()):
         print("  refused by %-40s %d" % (k, n))
@@ -222,7 +247,7 @@ def main():
                   describe(worst), 100 * worst["e_best"], m.get("best_single_plan"),
                   (m.get("best_single_total_time") or float("nan")) / 60.0,
                   100 * (m.get("efficiency_improvement") or float("nan")),
-                  100 * (m.get("per_robot_efficiency_best") or float("nan")), m["total_time"] / 60.0))
+                  100 * (m.get("efficiency_per_robot_best") or float("nan")), m["total_time"] / 60.0))
         report.measure("sweep_worst_e_best", 100 * worst["e_best"], "%")
     if a.table:
         with open(a.table, "w") as f:

@@ -104,8 +104,20 @@ TractorObservation observeFollower(const RouteFollower& follower, const TractorR
     // way from the tractor to it (over-estimates at a cusp, which only lengthens the prediction).
     o.stop_distance = distanceToPlannedStop(route, follower.segmentIndex(), cp.index, cp.s, dir) +
                       (follower.predictedPose().position() - in.estimate.position()).norm();
-    // Navigator past a cusp the tractor still rolls to: what is left of the vehicle's leg.
-    if (follower.vehicleDirection() != dir) o.rollout_distance = distanceToLegEnd(follower, route, in.estimate);
+    // Navigator past a cusp the tractor still rolls to: what is left of the vehicle's leg. The leg
+    // after the cusp runs back over the way to it (F -> E retraces the settle to F), so from where
+    // the tractor is now it ends that leg's length less the rollout away: the projection-based
+    // figure above counts the rollout twice and carried the predicted reverse leg up to twice the
+    // rollout beyond its planned end.
+    if (follower.vehicleDirection() != dir) {
+      o.rollout_distance = distanceToLegEnd(follower, route, in.estimate);
+      const std::vector<TrajectoryPoint>& pts = route.segments[follower.vehicleSegmentIndex()].points;
+      if (!pts.empty() && std::isfinite(o.rollout_distance)) {
+        const std::size_t cusp = std::min(follower.vehicleLegLast(), pts.size() - 1);
+        const double after_cusp = distanceToPlannedStop(route, follower.vehicleSegmentIndex(), cusp, pts[cusp].s, dir);
+        o.stop_distance = std::max(after_cusp - o.rollout_distance, 0.0);
+      }
+    }
   }
   // The vehicle view (where the tractor is, dead_time behind the commands): the cooperation must
   // not release the other tractor because this navigator has switched to T_F 4 while the tractor

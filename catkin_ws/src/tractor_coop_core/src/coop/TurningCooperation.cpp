@@ -263,14 +263,25 @@ CooperationOutput TurningCooperation::step(double dt, const TractorObservation& 
     // against where the held RT2 comes to rest (its rest_distance), not where it would go if let
     // go: counting its intended speed made RT1 abandon every adjacent reverse leg, although the
     // whole leg leaves 0.61 m there (docs/cooperation.md). Unknown rest distance: the prediction.
-    if (rt1.turn_state == 7 && rt2_was_stopped_ && skip_issued_for_pass_ != rt1.pass_index &&
-        (std::isfinite(rt2.rest_distance)
-             ? reverseLegZoneDistance(options_.model, options_.prediction_horizon, st.zone_distance, ahead1, fp1_, v1,
-                                      ahead2, fp2_, rt2) < limit
-             : zone_too_close)) {
-      out.rt1.skip_turn_step = true;
-      st.skip_issued = true;
-      skip_issued_for_pass_ = rt1.pass_index;
+    // Judged when the navigator starts the reverse leg (intended speed < 0 while the tractor, dead
+    // time behind, still settles to F in T_F 6), not when the tractor itself starts it (T_F 7 in the
+    // vehicle view): by then the reverse commands of a whole dead time were in flight and RT1 backed
+    // up to 0.6 m into a waiting RT2 after the skip. And judged once per leg (again only when RT2
+    // comes to rest anew): re-judged every cycle on a fresh noisy estimate, a leg that keeps 0.11 m
+    // above the limit was abandoned in about one run of three (noise seeds 2 and 3).
+    const bool reverse_leg = rt1.turn_state == 7 || (rt1.turn_state == 6 && rt1.intended_speed < 0.0);
+    if (!reverse_leg || !rt2_was_stopped_) reverse_leg_judged_for_pass_ = -1;
+    if (reverse_leg && rt2_was_stopped_ && reverse_leg_judged_for_pass_ != rt1.pass_index &&
+        skip_issued_for_pass_ != rt1.pass_index) {
+      reverse_leg_judged_for_pass_ = rt1.pass_index;
+      if (std::isfinite(rt2.rest_distance)
+              ? reverseLegZoneDistance(options_.model, options_.prediction_horizon, st.zone_distance, ahead1, fp1_, v1,
+                                       ahead2, fp2_, rt2) < limit
+              : zone_too_close) {
+        out.rt1.skip_turn_step = true;
+        st.skip_issued = true;
+        skip_issued_for_pass_ = rt1.pass_index;
+      }
     }
   }
 

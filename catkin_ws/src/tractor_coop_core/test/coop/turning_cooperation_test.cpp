@@ -214,6 +214,40 @@ TEST_P(ByModel, DeadlockAvoidanceRT1SkipsReverseLegWhenRT2WaitsAndZonesTooClose)
   EXPECT_TRUE(cycle(1, 7, limit - 0.2).rt1.skip_turn_step);
 }
 
+// The reverse leg is judged when the navigator starts it: the tractor, a dead time behind, still
+// settles to F (vehicle T_F 6) while the intended speed is already the reverse one.
+TEST_P(ByModel, ReverseLegJudgedWhenTheNavigatorStartsIt) {
+  const SafetyModel model = GetParam();
+  TurningCooperation coop(coopOptions(model), pOnly(), kRT1, kRT2);
+  const double limit = coop.options().zoneLimit();
+  auto cycle = [&](TurnState tf, double intended, double zone) {
+    const double x2 = 150.0 - centreGapFor(model, zone);
+    TractorObservation o1 = obs({150, 20, 0}, 0, tf, rt1Pass(0));
+    o1.intended_speed = intended;
+    return coop.step(0.1, o1, obs({x2, 20, 0}, 0, 0, rt2Pass(0)));
+  };
+  EXPECT_FALSE(cycle(6, 0.5, limit - 0.2).rt1.skip_turn_step);  // settling forward: RT2 told to wait
+  EXPECT_TRUE(cycle(6, -0.5, limit - 0.2).rt1.skip_turn_step);  // navigator now reversing: skip
+}
+
+// Judged once per leg with RT2 at rest: a later cycle whose (noisy) estimate dips below the limit
+// does not abandon a leg that was judged clear; RT2 coming to rest anew is judged again.
+TEST_P(ByModel, ReverseLegJudgedOncePerRt2Rest) {
+  const SafetyModel model = GetParam();
+  TurningCooperation coop(coopOptions(model), pOnly(), kRT1, kRT2);
+  const double limit = coop.options().zoneLimit();
+  auto cycle = [&](double zone) {
+    const double x2 = 150.0 - centreGapFor(model, zone);
+    return coop.step(0.1, obs({150, 20, 0}, 0, 7, rt1Pass(0)), obs({x2, 20, 0}, 0, 0, rt2Pass(0)));
+  };
+  EXPECT_FALSE(cycle(limit - 0.2).rt1.skip_turn_step);  // RT2 told to stop: not waiting yet
+  EXPECT_FALSE(cycle(limit + 0.05).rt1.skip_turn_step);  // waiting (hysteresis); judged: clear
+  EXPECT_FALSE(cycle(limit - 0.01).rt1.skip_turn_step);  // the same leg: not judged again
+  EXPECT_FALSE(cycle(limit + 1.0).rt2.stop);              // RT2 let go ...
+  EXPECT_TRUE(cycle(limit - 0.2).rt2.stop);               // ... and stopped anew
+  EXPECT_TRUE(cycle(limit - 0.2).rt1.skip_turn_step);     // judged again, too close: skip
+}
+
 TEST_P(ByModel, NoSkipUnlessRT2WasAlreadyWaitingAndZonesTooClose) {
   const SafetyModel model = GetParam();
   TurningCooperation coop(coopOptions(model), pOnly(), kRT1, kRT2);

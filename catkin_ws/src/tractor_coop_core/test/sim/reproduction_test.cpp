@@ -4,6 +4,7 @@
 // (scripts/reproduce) shows the same figures side by side.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <map>
 #include <string>
@@ -24,6 +25,11 @@ class Reproduction : public ::testing::Test {
       const ScenarioOptions scenario = ScenarioOptions::fromFile(kScenarios + "/" + name + ".yaml");
       runs()[name] = runWithBaseline(scenario).metrics;
       orders()[name] = planFormation(scenario.field, scenario.plan).order.passes;
+    }
+    for (std::uint64_t seed : {2, 3}) {
+      ScenarioOptions scenario = ScenarioOptions::fromFile(kScenarios + "/adjacent_rectangle.yaml");
+      scenario.sim.seed = seed;
+      runs()["adjacent_rectangle_seed" + std::to_string(seed)] = runWithBaseline(scenario).metrics;
     }
   }
   static std::map<std::string, std::vector<int>>& orders() {
@@ -175,10 +181,16 @@ TEST_F(Reproduction, LongSpacingAndLongRowEfficienciesWithin5Points) {
   EXPECT_NEAR(run("field500").efficiency_improvement, 0.925, 0.05) << "paper: 92.5 %";
 }
 
-// 78.5 % against the paper's 74.2 % (seed 1; seeds 2 and 3 give 79.6 and 79.3 %, just outside:
-// docs/reproduction.md). Was 83 % while RT1 abandoned every adjacent reverse leg.
-TEST_F(Reproduction, AdjacentEfficiencyWithin5Points) {
-  EXPECT_NEAR(run("adjacent_rectangle").efficiency_improvement, 0.742, 0.05) << "paper: 19.8 vs 34.5 min";
+// 78.5 % against the paper's 74.2 % at seed 1, 78.6 / 78.5 % at seeds 2 and 3. They gave 79.6 /
+// 79.3 % while the reverse leg was judged every cycle from the vehicle view, on a prediction that
+// ran up to twice the rollout past the leg's end: RT1 abandoned one leg that keeps 0.11 m above
+// the limit (docs/reproduction.md). Was 83 % while RT1 abandoned every adjacent reverse leg.
+TEST_F(Reproduction, AdjacentEfficiencyWithin5PointsOnThreeSeeds) {
+  for (const char* name : {"adjacent_rectangle", "adjacent_rectangle_seed2", "adjacent_rectangle_seed3"}) {
+    SCOPED_TRACE(name);
+    EXPECT_NEAR(run(name).efficiency_improvement, 0.742, 0.05) << "paper: 19.8 vs 34.5 min";
+    EXPECT_EQ(run(name).tractors.at(0).skipped_turn_steps, 0) << "every adjacent reverse leg keeps the limit";
+  }
 }
 
 TEST_F(Reproduction, WorkTimesNearThePaper) {

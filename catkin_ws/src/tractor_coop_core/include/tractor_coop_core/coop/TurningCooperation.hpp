@@ -116,6 +116,7 @@ class TurningCooperation {
   bool rt1_was_stopped_ = false;
   bool formation_was_active_ = false;
   int skip_issued_for_pass_ = -1;
+  int reverse_leg_judged_for_pass_ = -1;  ///< RT1's reverse leg after this pass was judged with RT2 at rest
 };
 
 }  // namespace tractor_coop

@@ -111,10 +111,14 @@ int main(int argc, char** argv) {
             t->truth = {m->pose.position.x, m->pose.position.y, tractor_coop_ros::yawOf(m->pose.orientation)};
             t->have_truth = true;
           }));
-      // A skip (T_F 7 -> 8) is acted on by the navigator only in T_F 7: count those rising edges.
+      // A skip (T_F 7 -> 8) is acted on by the navigator only in its T_F 7: count those rising edges.
+      // The state's T_F is the vehicle's, a dead time behind: the navigator's T_F 7 shows as 7, or as
+      // 6 with the reverse speed already intended (as the cooperation judges it).
       subs.push_back(nh.subscribe<tractor_coop_msgs::CoopCommand>(
           id + "/coop/command", 20, [t](const tractor_coop_msgs::CoopCommand::ConstPtr& m) {
-            if (m->skip_turn_step && !t->last_skip && t->have_state && t->state.turn_state == 7) ++t->skips;
+            const bool reverse_leg = t->state.turn_state == 7 ||
+                                     (t->state.turn_state == 6 && t->state.has_prediction && t->state.intended_speed < 0.0);
+            if (m->skip_turn_step && !t->last_skip && t->have_state && reverse_leg) ++t->skips;
             t->last_skip = m->skip_turn_step;
           }));
     }

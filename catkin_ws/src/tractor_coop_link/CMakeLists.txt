@@ -56,6 +56,9 @@ add_library(${PROJECT_NAME}
   src/LinkWatchdog.cpp
   src/LoopbackTransport.cpp
   src/LcmTransport.cpp
+  src/UdpmWire.cpp
+  src/UdpmTransport.cpp
+  src/LinkLogRecorder.cpp
   src/SecureLink.cpp
   src/LinkConfig.cpp
   src/EstopRelay.cpp)
@@ -73,6 +76,11 @@ add_executable(tractor_coop_keygen src/tractor_coop_keygen.cpp)
 target_link_libraries(tractor_coop_keygen ${PROJECT_NAME})
 target_compile_options(tractor_coop_keygen PRIVATE -Wall -Wextra -Werror)
 
+# Records the link's traffic into an LCM log through the hardened receive path (not liblcm's).
+add_executable(link_recorder src/link_recorder.cpp)
+target_link_libraries(link_recorder ${PROJECT_NAME})
+target_compile_options(link_recorder PRIVATE -Wall -Wextra -Werror)
+
 # ROS side of the link (nodes/): message conversions, LinkEndpoint (link thread, diagnostics), and
 # the link nodes. The cooperation server links tractor_coop_link_ros too.
 add_library(${PROJECT_NAME}_ros nodes/src/Conversions.cpp nodes/src/LinkEndpoint.cpp)
@@ -88,7 +96,7 @@ foreach(node link_client link_relay)
   target_compile_options(${node} PRIVATE -Wall -Wextra -Werror)
 endforeach()
 
-install(TARGETS ${PROJECT_NAME} ${PROJECT_NAME}_ros link_client link_relay tractor_coop_keygen
+install(TARGETS ${PROJECT_NAME} ${PROJECT_NAME}_ros link_client link_relay tractor_coop_keygen link_recorder
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -116,7 +124,9 @@ if(CATKIN_ENABLE_TESTING)
     test/watchdog_test.cpp
     test/secure_link_test.cpp
     test/link_config_test.cpp
-    test/estop_relay_test.cpp)
+    test/estop_relay_test.cpp
+    test/udpm_wire_test.cpp
+    test/UdpmFuzzBody.cpp)
   target_link_libraries(link_unit_test ${PROJECT_NAME} gtest_main)
   add_dependencies(link_unit_test tractor_coop_keygen)
   target_compile_definitions(link_unit_test PRIVATE

@@ -1,6 +1,7 @@
 #include "tractor_coop_link/LinkConfig.hpp"
 
 #include "tractor_coop_core/common/Validate.hpp"
+#include "tractor_coop_link/UdpmTransport.hpp"
 
 namespace tractor_coop {
 
@@ -38,9 +39,7 @@ LinkConfig readLinkConfig(const YamlReader& link) {
     if (id != "rt1" && id != "rt2") failInput(link.name(key), id, "must be rt1 or rt2");
   }
   o.validate();
-  if (c.lcm_url.rfind("udpm://", 0) != 0 && c.lcm_url.rfind("memq://", 0) != 0) {
-    failInput(link.name("lcm_url"), c.lcm_url, "must be a udpm:// (or memq://) LCM URL");
-  }
+  parseUdpmUrl(link.name("lcm_url"), c.lcm_url);  // the transport's own check, at load time
   return c;
 }
 

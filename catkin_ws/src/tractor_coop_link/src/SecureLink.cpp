@@ -335,6 +335,7 @@ LinkStats SecureLink::stats() const {
   s.rx_rate_hz = static_cast<double>(rx_times_.size()) * 1e9 / kRateWindowNs;
   s.heartbeat_rate_hz = static_cast<double>(hb_times_.size()) * 1e9 / kRateWindowNs;
   s.last_heartbeat_age_s = watchdog_.silenceSeconds(now);
+  s.datagrams = transport_.datagramCounters();
   return s;
 }
 

@@ -1,6 +1,9 @@
 // A rogue host on the same LCM multicast group floods the receiver with forged, replayed,
-// random, truncated and oversized packets while the real link runs. Nothing may be accepted, the
-// receiver must keep running, and each kind must show up under its own drop reason.
+// random, truncated and oversized packets, and with malformed datagrams (the LC03 fragment that
+// crashes liblcm's receive path among them), while the real link runs. Nothing may be accepted,
+// the receiver must keep running, and each kind must show up under its own drop reason. The
+// endpoints receive through UdpmTransport, as the nodes do; the rogue publishes through liblcm
+// (LcmTransport), which also shows that LCM's own sender and our parser agree on the wire format.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -9,12 +12,24 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <map>
 #include <random>
 #include <thread>
 
 #include "TestUtil.hpp"
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+
 #include "tractor_coop_link/LcmTransport.hpp"
+#include "tractor_coop_link/LinkLogRecorder.hpp"
 #include "tractor_coop_link/SecureLink.hpp"
+#include "tractor_coop_link/UdpmTransport.hpp"
 
 using namespace tractor_coop;
 using tractor_coop::test::keyOf;
@@ -67,7 +82,7 @@ class Endpoint {
 
  private:
   SteadyClock clock_;
-  LcmTransport transport_;
+  UdpmTransport transport_;
   SecureLink link_;
   std::thread thread_;
   std::atomic<bool> stop_{false};
@@ -81,6 +96,41 @@ tractor_state_t stateWithX(double x) {
   s.x = x;
   s.pass_index = 1;
   return s;
+}
+
+// A raw UDP socket on the group (TTL 0, loopback on): sends any bytes as one datagram.
+class RawSender {
+ public:
+  explicit RawSender(const std::string& url) : addr_(parseUdpmUrl("url", url)) {
+    fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
+    const unsigned char ttl = 0, loop = 1;
+    ::setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof(ttl));
+    ::setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_LOOP, &loop, sizeof(loop));
+    dest_.sin_family = AF_INET;
+    dest_.sin_port = htons(addr_.port);
+    ::inet_pton(AF_INET, addr_.group.c_str(), &dest_.sin_addr);
+  }
+  ~RawSender() { ::close(fd_); }
+  void send(const std::string& bytes) {
+    ASSERT_EQ(::sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(&dest_), sizeof(dest_)),
+              static_cast<ssize_t>(bytes.size()));
+  }
+
+ private:
+  UdpmAddress addr_;
+  int fd_;
+  sockaddr_in dest_{};
+};
+
+std::string be32(std::uint32_t v) {
+  return {static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8), static_cast<char>(v)};
+}
+
+// LC03, fragment 0 of 1 on a subscribed channel, offset 0xFFFFFFF0, msg_size 1024, 32 bytes:
+// liblcm 1.3.1's uint32 check wraps and memcpy writes 4 GiB past its buffer.
+std::string crashDatagram(const std::string& channel) {
+  return be32(kUdpmMagicFragment) + be32(1) + be32(1024) + be32(0xFFFFFFF0u) + std::string("\0\0\0\1", 4) +
+         channel + std::string(1, '\0') + std::string(32, 'A');
 }
 
 struct Captured {
@@ -111,7 +161,7 @@ TEST(RogueSender, ThousandsOfHostilePacketsAreAllDroppedAndCounted) {
       << "link never became healthy over " << kUrl << " (multicast on loopback?)";
 
   // The attacker listens first: captures real packets of rt1 (states and heartbeats).
-  LcmTransport spy(kUrl);
+  UdpmTransport spy(kUrl);
   std::vector<Captured> captured;
   for (const char* kind : {"STATE", "HEARTBEAT"}) {
     const std::string ch = std::string("TRACTOR_COOP/rt1/") + kind;
@@ -181,7 +231,8 @@ TEST(RogueSender, ThousandsOfHostilePacketsAreAllDroppedAndCounted) {
         return;
       }
       case DropReason::Oversized:
-        bytes.resize(1401 + rng() % 600);
+        // Over the link's 1400 bytes, under the datagram cap: the link's check, not the parser's.
+        bytes.resize(1401 + rng() % 30);
         for (auto& b : bytes) b = static_cast<std::uint8_t>(rng());
         rogue.publish(ch, bytes);
         return;
@@ -238,6 +289,47 @@ TEST(RogueSender, ThousandsOfHostilePacketsAreAllDroppedAndCounted) {
     EXPECT_EQ(received_x.size(), static_cast<std::size_t>(legit_sent));
     for (double x : received_x) EXPECT_GE(x, 1000.0);
   }
+  // Malformed datagrams, refused by the transport's parser before the link sees them.
+  RawSender raw(kUrl);
+  const DatagramCounters dg_before = rt2->link().stats().datagrams;
+  std::map<UdpmDrop, std::uint64_t> raw_sent;
+  auto rawAttack = [&](UdpmDrop kind, int i) {
+    const std::string ch = channels[i % 3];
+    switch (kind) {
+      case UdpmDrop::BadFragment: raw.send(crashDatagram(ch)); break;
+      case UdpmDrop::Fragment:
+        raw.send(be32(kUdpmMagicFragment) + be32(i) + be32(100) + be32(0) + std::string("\0\0\0\2", 4) + ch +
+                 std::string(1, '\0') + std::string(50, 'f'));
+        break;
+      case UdpmDrop::BadMagic: raw.send(be32(0x4c433031) + be32(i) + ch + std::string(1, '\0') + "x"); break;
+      case UdpmDrop::ShortHeader: raw.send(be32(kUdpmMagicShort).substr(0, i % 4)); break;
+      case UdpmDrop::Oversized: raw.send(be32(kUdpmMagicShort) + be32(i) + ch + std::string(1, '\0') + std::string(1500 + i, 'o')); break;
+      case UdpmDrop::UnterminatedChannel: raw.send(be32(kUdpmMagicShort) + be32(i) + ch); break;
+      case UdpmDrop::LongChannel: raw.send(be32(kUdpmMagicShort) + be32(i) + std::string(64 + i % 100, 'L') + std::string(1, '\0')); break;
+      case UdpmDrop::UnknownChannel: raw.send(be32(kUdpmMagicShort) + be32(i) + ch + "X" + std::string(1, '\0') + "x"); break;
+    }
+  };
+  std::uint64_t raw_total = 0;
+  for (int r = 0; r < kUdpmDropCount; ++r) {
+    const auto kind = static_cast<UdpmDrop>(r);
+    for (int i = 0; i < 200; ++i) {
+      rawAttack(kind, i);
+      ++raw_sent[kind];
+      ++raw_total;
+      if ((i + 1) % 20 == 0) {
+        ASSERT_TRUE(rt2->waitFor([&] { return rt2->link().stats().datagrams.droppedTotal() - dg_before.droppedTotal() >= raw_total; }, 10.0))
+            << udpmDropName(kind) << ": " << rt2->link().stats().datagrams.droppedTotal() - dg_before.droppedTotal()
+            << " of " << raw_total;
+      }
+    }
+  }
+  const DatagramCounters dg = rt2->link().stats().datagrams;
+  for (const auto& [kind, n] : raw_sent) {
+    EXPECT_EQ(dg.dropped[static_cast<int>(kind)] - dg_before.dropped[static_cast<int>(kind)], n) << udpmDropName(kind);
+  }
+  EXPECT_EQ(dg.received, dg.accepted + dg.own_echo + dg.droppedTotal());
+  EXPECT_EQ(rt2->link().stats().droppedTotal(), s.droppedTotal());  // none of them reached the link
+
   // The receiver is still running and still serves the real link.
   const std::uint64_t loops = rt2->loops();
   rt1->link().sendState(stateWithX(5000.0));
@@ -251,4 +343,86 @@ TEST(RogueSender, ThousandsOfHostilePacketsAreAllDroppedAndCounted) {
   EXPECT_TRUE(rt2->waitFor([&] { return !rt2->link().stopRequired(); }, 5.0));
   rt1->stop();
   rt2->stop();
+}
+
+// Both directions of wire compatibility with liblcm on a trusted host: what UdpmTransport sends,
+// an LCM subscriber (lcm-spy, lcm-logger) reads; what LCM publishes, UdpmTransport reads.
+TEST(UdpmWireCompat, LiblcmAndUdpmTransportReadEachOther) {
+  const std::string url = "udpm://239.255.76.67:27750?ttl=0";
+  UdpmTransport ours(url);
+  LcmTransport theirs(url);
+  std::vector<Captured> at_lcm, at_ours;
+  theirs.subscribe("TRACTOR_COOP/rt1/STATE", [&](const std::string& c, const std::uint8_t* d, std::size_t n) {
+    at_lcm.push_back({c, std::vector<std::uint8_t>(d, d + n)});
+  });
+  ours.subscribe("TRACTOR_COOP/rt2/STATE", [&](const std::string& c, const std::uint8_t* d, std::size_t n) {
+    at_ours.push_back({c, std::vector<std::uint8_t>(d, d + n)});
+  });
+  std::vector<std::vector<std::uint8_t>> sent;
+  for (std::size_t n : {0, 1, 100, 1400}) {
+    std::vector<std::uint8_t> b(n);
+    for (std::size_t i = 0; i < n; ++i) b[i] = static_cast<std::uint8_t>(i * 7 + n);
+    sent.push_back(b);
+    ours.publish("TRACTOR_COOP/rt1/STATE", b);
+    theirs.publish("TRACTOR_COOP/rt2/STATE", b);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while ((at_lcm.size() < sent.size() || at_ours.size() < sent.size()) && std::chrono::steady_clock::now() < deadline) {
+    theirs.handle(0.01);
+    ours.handle(0.01);
+  }
+  ASSERT_EQ(at_lcm.size(), sent.size());
+  ASSERT_EQ(at_ours.size(), sent.size());
+  for (std::size_t i = 0; i < sent.size(); ++i) {
+    EXPECT_EQ(at_lcm[i].bytes, sent[i]);
+    EXPECT_EQ(at_ours[i].bytes, sent[i]);
+    EXPECT_EQ(at_ours[i].channel, "TRACTOR_COOP/rt2/STATE");
+  }
+  EXPECT_THROW(ours.publish("TRACTOR_COOP/rt1/STATE", std::vector<std::uint8_t>(1401)), std::runtime_error);
+}
+
+// The recorder writes the standard LCM log format: lcm-logplayer plays it back byte for byte.
+TEST(LinkLogRecorder, LcmLogplayerReplaysWhatItRecorded) {
+  const std::string rec_url = "udpm://239.255.76.67:27751?ttl=0", play_url = "udpm://239.255.76.67:27752?ttl=0";
+  char dir[] = "/tmp/link_recorder_test.XXXXXX";
+  ASSERT_NE(::mkdtemp(dir), nullptr);
+  const std::string file = std::string(dir) + "/link.lcmlog";
+  std::vector<Captured> sent;
+  {
+    LinkLogRecorder rec(rec_url, file, LinkLogRecorder::linkChannels("TRACTOR_COOP", {"rt1", "rt2"}));
+    UdpmTransport tx(rec_url);
+    RawSender raw(rec_url);
+    raw.send(crashDatagram("TRACTOR_COOP/rt1/STATE"));  // refused, not recorded
+    const std::string channels[] = {"TRACTOR_COOP/rt1/STATE", "TRACTOR_COOP/rt2/COMMAND", "TRACTOR_COOP/rt1/HEARTBEAT"};
+    for (int i = 0; i < 30; ++i) {
+      Captured c{channels[i % 3], std::vector<std::uint8_t>(10 + i, static_cast<std::uint8_t>(i))};
+      tx.publish(c.channel, c.bytes);
+      sent.push_back(c);
+    }
+    tx.publish("OTHER", {1, 2, 3});  // not a link channel: not recorded
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (rec.eventsWritten() < sent.size() && std::chrono::steady_clock::now() < deadline) rec.poll(0.01);
+    rec.poll(0.05);
+    EXPECT_EQ(rec.eventsWritten(), sent.size());
+    EXPECT_EQ(rec.counters().dropped[static_cast<int>(UdpmDrop::BadFragment)], 1u);
+    EXPECT_EQ(rec.counters().dropped[static_cast<int>(UdpmDrop::UnknownChannel)], 1u);
+    rec.flush();
+  }
+  std::vector<Captured> played;
+  UdpmTransport rx(play_url);
+  for (const std::string ch : {"TRACTOR_COOP/rt1/STATE", "TRACTOR_COOP/rt2/COMMAND", "TRACTOR_COOP/rt1/HEARTBEAT"}) {
+    rx.subscribe(ch, [&](const std::string& c, const std::uint8_t* d, std::size_t n) {
+      played.push_back({c, std::vector<std::uint8_t>(d, d + n)});
+    });
+  }
+  const std::string cmd = "lcm-logplayer --lcm-url='" + play_url + "' -s 4 '" + file + "' > /dev/null 2>&1 &";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (played.size() < sent.size() && std::chrono::steady_clock::now() < deadline) rx.handle(0.05);
+  ASSERT_EQ(played.size(), sent.size());
+  for (std::size_t i = 0; i < sent.size(); ++i) {
+    EXPECT_EQ(played[i].channel, sent[i].channel);
+    EXPECT_EQ(played[i].bytes, sent[i].bytes);
+  }
+  std::system(("rm -rf '" + std::string(dir) + "'").c_str());
 }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "tractor_coop_link/Envelope.hpp"
+#include "tractor_coop_link/UdpmWire.hpp"
 
 namespace tractor_coop {
 
@@ -23,6 +24,8 @@ struct LinkStats {
   std::uint64_t accepted_state = 0, accepted_command = 0, accepted_heartbeat = 0;
   std::array<std::uint64_t, kDropReasonCount> dropped{};  ///< indexed by DropReason
   std::array<std::string, kDropReasonCount> last_drop_detail{};  ///< why the latest one was dropped
+  /// The transport's receive path, before the checks above: datagrams refused by reason.
+  DatagramCounters datagrams;
 
   double rx_rate_hz = 0.0;         ///< accepted packets per second over the last second
   double heartbeat_rate_hz = 0.0;  ///< accepted heartbeats per second over the last second

@@ -6,10 +6,14 @@
 #include <string>
 #include <vector>
 
+#include "tractor_coop_link/UdpmWire.hpp"
+
 namespace tractor_coop {
 
 /// Moves opaque datagrams between the two tractors. The secure link sits on top and trusts
-/// nothing that comes out of it. Implementations: LcmTransport (UDP multicast) and
+/// nothing that comes out of it. Implementations: UdpmTransport (LCM's UDP multicast wire format,
+/// our own hardened receive path: what the nodes use), LcmTransport (liblcm, for the latency
+/// comparison only: its udpm receive path can be crashed by one datagram, docs/link.md) and
 /// LoopbackTransport (in memory, for tests).
 class LinkTransport {
  public:
@@ -25,6 +29,9 @@ class LinkTransport {
   /// Delivers waiting packets to their handlers, waiting up to `timeout_s` for the first one.
   /// Returns the number of packets delivered (0 on timeout).
   virtual int handle(double timeout_s) = 0;
+  /// What the receive path refused before the link saw it; all zero for transports that do not
+  /// parse datagrams themselves.
+  virtual DatagramCounters datagramCounters() const { return {}; }
 };
 
 }  // namespace tractor_coop

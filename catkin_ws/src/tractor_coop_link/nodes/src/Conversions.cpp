@@ -201,6 +201,15 @@ diagnostic_msgs::DiagnosticStatus toDiagnostic(const tractor_coop::LinkStats& s,
     d.values.push_back(kv(std::string("dropped_") + tractor_coop::dropReasonName(reason), str(s.dropped[r])));
   }
   d.values.push_back(kv("dropped_total", str(s.droppedTotal())));
+  // The receive path in front of the link (UdpmTransport): datagrams refused before any check above.
+  d.values.push_back(kv("udpm_received", str(s.datagrams.received)));
+  d.values.push_back(kv("udpm_accepted", str(s.datagrams.accepted)));
+  d.values.push_back(kv("udpm_own_echo", str(s.datagrams.own_echo)));
+  for (int r = 0; r < tractor_coop::kUdpmDropCount; ++r) {
+    const auto reason = static_cast<tractor_coop::UdpmDrop>(r);
+    d.values.push_back(kv(std::string("udpm_dropped_") + tractor_coop::udpmDropName(reason), str(s.datagrams.dropped[r])));
+  }
+  d.values.push_back(kv("udpm_dropped_total", str(s.datagrams.droppedTotal())));
   return d;
 }
 

@@ -43,7 +43,8 @@ LinkEndpointOptions readLinkEndpointOptions(const ros::NodeHandle& pnh, const st
 
 LinkEndpoint::LinkEndpoint(const LinkEndpointOptions& options, ros::NodeHandle& nh) : options_(options) {
   key_ = std::make_unique<tractor_coop::PairingKey>(tractor_coop::PairingKey::fromFile(options_.config.key_file));
-  transport_ = std::make_unique<tractor_coop::LcmTransport>(options_.config.lcm_url);
+  transport_ = std::make_unique<tractor_coop::UdpmTransport>(options_.config.lcm_url,
+                                                             options_.config.options.max_packet_bytes);
   link_ = std::make_unique<tractor_coop::SecureLink>(options_.config.options, *key_, *transport_, clock_);
   link_->setLogger([](tractor_coop::LinkLogLevel level, const std::string& line) {
     switch (level) {

@@ -9,7 +9,7 @@
 #include <string>
 #include <thread>
 
-#include "tractor_coop_link/LcmTransport.hpp"
+#include "tractor_coop_link/UdpmTransport.hpp"
 #include "tractor_coop_link/LinkConfig.hpp"
 #include "tractor_coop_link/SecureLink.hpp"
 
@@ -19,7 +19,7 @@ namespace tractor_coop_link_ros {
 struct LinkEndpointOptions {
   tractor_coop::LinkConfig config;
   double diagnostics_period = 1.0;  ///< s (wall), DiagnosticArray period; also sent on every state change
-  double poll_timeout = 0.01;       ///< s, longest the link thread blocks in LCM before ticking
+  double poll_timeout = 0.01;       ///< s, longest the link thread blocks in the transport before ticking
 };
 
 /// Reads ~link_config (a YAML file whose `link:` map is config/link.yaml's layout; optional), then
@@ -29,7 +29,8 @@ struct LinkEndpointOptions {
 LinkEndpointOptions readLinkEndpointOptions(const ros::NodeHandle& pnh, const std::string& default_self,
                                             const std::string& default_peer);
 
-/// One end of the authenticated link inside a ROS node: owns the LCM transport, the SecureLink and
+/// One end of the authenticated link inside a ROS node: owns the udpm transport (our own receive
+/// path on LCM's wire format, never liblcm's), the SecureLink and
 /// the thread that polls it; publishes `diagnostics` (DiagnosticArray: rate, latency, drops by
 /// reason) and `link_state` (std_msgs/String, latched: waiting | healthy | lost | recovering), and
 /// logs the link's events through rosconsole. Callbacks run on the link thread.
@@ -76,7 +77,7 @@ class LinkEndpoint {
   LinkEndpointOptions options_;
   tractor_coop::SteadyClock clock_;
   std::unique_ptr<tractor_coop::PairingKey> key_;
-  std::unique_ptr<tractor_coop::LcmTransport> transport_;
+  std::unique_ptr<tractor_coop::UdpmTransport> transport_;
   std::unique_ptr<tractor_coop::SecureLink> link_;
   ros::Publisher diag_pub_;
   ros::Publisher state_pub_;

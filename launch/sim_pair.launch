@@ -110,7 +110,8 @@
   </node>
   <node if="$(arg record_bag)" name="rosbag_record" pkg="rosbag" type="record"
         args="--lz4 -O $(arg out)/run.bag /clock /tf /tf_static /rt1/state /rt2/state /rt1/coop/command /rt2/coop/command /rt2/rt1_command /rt2/safety_status /rt1/ground_truth/pose /rt2/ground_truth/pose /markers /rt1/planned_path /rt2/planned_path"/>
-  <!-- lcm-logger on the link's URL (the prefix runs it in place of the named helper executable). -->
+  <!-- link_recorder on the link's URL into an LCM log (the prefix runs it in place of the named helper
+       executable; it receives through the link's hardened parser, never liblcm's). -->
   <node if="$(arg record_lcm)" name="lcm_logger" pkg="tractor_coop_sim" type="tractor_coop_job"
         launch-prefix="$(arg prefix) lcm-log $(arg lcm_url) $(arg out)/link.lcmlog --"/>
   <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz" args="-d $(dirname)/../config/rviz/coop.rviz"/>

@@ -165,10 +165,11 @@ def check(a):
         wait_for(lambda: ev2.first(lambda e: e["kind"] == "peer_state", e["t"]), 5.0, "RT1 state flowing again")
 
     def replay():
-        # The recording: rt2's logger heard both sides' channels.
+        # The recording: rt2's recorder (link_recorder: LCM log format, hardened receive path) heard
+        # both sides' channels.
         os.kill(a.logger_pid, signal.SIGINT)
         wait_for(lambda: not os.path.exists("/proc/%d" % a.logger_pid) or
-                 open("/proc/%d/stat" % a.logger_pid).read().split()[2] == "Z", 5.0, "lcm-logger exits")
+                 open("/proc/%d/stat" % a.logger_pid).read().split()[2] == "Z", 5.0, "link_recorder exits")
         log = os.path.join(a.dir, "link.lcmlog")
         counts = read_lcm_log(log)
         figures["recorded"] = counts
@@ -176,10 +177,10 @@ def check(a):
                    "TRACTOR_COOP/rt2/COMMAND", "TRACTOR_COOP/rt2/STATE"):
             assert counts.get(ch, 0) > 5, "%s: %d recorded" % (ch, counts.get(ch, 0))
         before1, before2 = diag_of(ev1), diag_of(ev2)
-        # A plain LCM subscriber in RT1's namespace records what the player sends.
+        # A plain recorder (no key) in RT1's namespace records what the player sends.
         plain = os.path.join(a.dir, "replayed.lcmlog")
-        sub = subprocess.Popen(["ip", "netns", "exec", a.ns1, "lcm-logger", "--lcm-url=" + a.url, "-c", "TRACTOR_COOP/.*",
-                                "-f", plain], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        sub = subprocess.Popen(["ip", "netns", "exec", a.ns1, a.recorder, a.url, plain],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         try:
             wait_for(lambda: os.path.exists(plain), 5.0, "plain subscriber started")
             subprocess.check_call(["ip", "netns", "exec", a.ns1, "lcm-logplayer", "--lcm-url=" + a.url, "-s", "4", log],
@@ -230,7 +231,7 @@ def check(a):
     ok = ok and case("state_and_commands_flow_both_ways", flow)
     ok = ok and case("veth_down_both_stop_within_watchdog", outage)
     ok = ok and case("veth_up_both_resume_after_resume_time", recovery)
-    ok = ok and case("lcm_logger_recording_replayed_is_rejected", replay)
+    ok = ok and case("link_recording_replayed_is_rejected", replay)
     ok and case("rogue_sender_with_wrong_key_is_rejected", rogue)
     return finish_report(report, figures, 6)
 
@@ -250,6 +251,7 @@ def main():
     p.add_argument("--ip1", required=True)
     p.add_argument("--client", required=True)
     p.add_argument("--keygen", required=True)
+    p.add_argument("--recorder", required=True)
     return agent_or_check(agent, check, p)
 
 

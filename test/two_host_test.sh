@@ -4,8 +4,8 @@
 # LCM multicast (ttl=1, multicast route on the veth) with the authenticated link. two_host_check.py
 # drives it: state and commands flow both ways, the veth goes down (both sides report link lost
 # and command stop within the watchdog time), comes back (both resume after resume_after_s), and
-# an lcm-logger recording replayed with lcm-logplayer is rejected by the live link but seen by a
-# plain LCM subscriber, and a rogue RT1 with another key is rejected (bad_tag). Needs root (ip netns). Usage: two_host_test.sh <junit.xml>
+# a link_recorder recording (LCM log format, received through the link's hardened udpm parser, not
+# liblcm) replayed with lcm-logplayer is rejected by the live link but seen by a plain recorder, and a rogue RT1 with another key is rejected (bad_tag). Needs root (ip netns). Usage: two_host_test.sh <junit.xml>
 set -u
 source "$(dirname "$0")/../scripts/lib/systest_env.sh" "${1:-}" two_host_test
 source "$REPO/scripts/lib/netns.sh"
@@ -18,8 +18,8 @@ PY=/usr/bin/python3
 rospack find tractor_coop_link > /dev/null 2>&1 || systest_setup_failed "tractor_coop_link not found: build and source the workspace"
 [ "$(id -u)" -eq 0 ] || systest_setup_failed "needs root for ip netns"
 bin() { catkin_find --first-only --libexec tractor_coop_link "$1" 2> /dev/null; }
-KEYGEN=$(bin tractor_coop_keygen); CLIENT=$(bin link_client); RELAY=$(bin link_relay)
-for b in "$KEYGEN" "$CLIENT" "$RELAY"; do [ -x "$b" ] || systest_setup_failed "link executables not built (keygen, link_client, link_relay)"; done
+KEYGEN=$(bin tractor_coop_keygen); CLIENT=$(bin link_client); RELAY=$(bin link_relay); RECORDER=$(bin link_recorder)
+for b in "$KEYGEN" "$CLIENT" "$RELAY" "$RECORDER"; do [ -x "$b" ] || systest_setup_failed "link executables not built (keygen, link_client, link_relay, link_recorder)"; done
 $PY -c "import rospy, diagnostic_msgs.msg, tractor_coop_msgs.msg" 2> /dev/null || systest_setup_failed "python3 ROS modules missing (python3-diagnostic-msgs?)"
 
 NETNS_TMP=$(mktemp -d /tmp/tcoop_two_host.XXXXXX); TMP=$NETNS_TMP
@@ -45,7 +45,7 @@ for ns_ip in "$NS1 $IP1" "$NS2 $IP2"; do
 done
 
 LINK=(_key_file:="$TMP/pair.key" _lcm_url:="$URL" _watchdog_timeout_s:=0.5 _resume_after_s:=1.0)
-netns_run $NS2 $IP2 "$TMP/lcm_logger_rt2.log" lcm-logger --lcm-url="$URL" -c 'TRACTOR_COOP/.*' -f "$TMP/link.lcmlog"
+netns_run $NS2 $IP2 "$TMP/recorder_rt2.log" "$RECORDER" "$URL" "$TMP/link.lcmlog"
 netns_run $NS1 $IP1 "$TMP/link_client.log" "$CLIENT" __ns:=/rt1 "${LINK[@]}"
 netns_run $NS2 $IP2 "$TMP/link_relay.log" "$RELAY" __ns:=/rt2 "${LINK[@]}"
 LOGGER_PID=${NETNS_PIDS[2]}
@@ -53,7 +53,7 @@ netns_run $NS1 $IP1 "$TMP/agent_rt1.log" $PY "$HERE/two_host_check.py" agent rt1
 netns_run $NS2 $IP2 "$TMP/agent_rt2.log" $PY "$HERE/two_host_check.py" agent rt2 "$TMP/events_rt2.jsonl"
 
 $PY "$HERE/two_host_check.py" check --out "$OUT" --dir "$TMP" --ns1 $NS1 --ns2 $NS2 --veth1 $V1 --veth2 $V2 \
-  --url "$URL" --logger-pid "$LOGGER_PID" --watchdog 0.5 --resume 1.0 --ip1 $IP1 --client "$CLIENT" --keygen "$KEYGEN"
+  --url "$URL" --logger-pid "$LOGGER_PID" --watchdog 0.5 --resume 1.0 --ip1 $IP1 --client "$CLIENT" --keygen "$KEYGEN" --recorder "$RECORDER"
 rc=$?
 if [ $rc -ne 0 ]; then
   for f in link_client link_relay agent_rt1 agent_rt2; do echo "---- $f.log (tail)"; tail -n 30 "$TMP/$f.log"; done

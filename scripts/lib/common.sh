@@ -52,6 +52,37 @@ build_workspace() {
   cd "$REPO_DIR"
 }
 
+# The sanitizer variant (scripts/test --sanitize): the core, CAN and link packages (and the two they
+# need) with -DTRACTOR_COOP_SANITIZE=ON (-fsanitize=address,undefined) in their own build and devel
+# space (catkin_ws/build_sanitize, devel_sanitize), so the normal build is untouched; then their
+# gtests one at a time through catkin's run_tests (a test that crashes gets a failure result).
+SANITIZE_PACKAGES="tractor_coop_msgs;tractor_coop_core;tractor_coop_ros;tractor_coop_can;tractor_coop_link"
+run_sanitized_gtests() {
+  local b="$WS_DIR/build_sanitize" d="$WS_DIR/devel_sanitize"
+  cd "$WS_DIR"
+  mkdir -p src
+  [ -e src/CMakeLists.txt ] || ln -s /usr/share/catkin/cmake/toplevel.cmake src/CMakeLists.txt
+  log "building the sanitizer variant (ASan + UBSan) in $b"
+  catkin_make --build "$b" -DCATKIN_DEVEL_PREFIX="$d" -j"$(nproc)" \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRACTOR_COOP_SANITIZE=ON \
+    -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
+    -DCATKIN_ENABLE_TESTING=ON -DCATKIN_WHITELIST_PACKAGES="$SANITIZE_PACKAGES" tests > "$WS_DIR/build_sanitize.log" 2>&1 || {
+      tail -n 60 "$WS_DIR/build_sanitize.log" >&2
+      die "sanitizer build failed (full log: $WS_DIR/build_sanitize.log)"
+    }
+  rm -rf "$b/test_results"
+  log "gtests of tractor_coop_core, tractor_coop_can, tractor_coop_link under ASan + UBSan"
+  local rc=0
+  ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1" \
+  UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
+    make -C "$b" -j1 run_tests_tractor_coop_core_gtest run_tests_tractor_coop_can_gtest \
+      run_tests_tractor_coop_link_gtest > "$WS_DIR/run_tests_sanitize.log" 2>&1 || rc=$?
+  echo "$rc" > "$b/run_tests.rc"
+  [ "$rc" -eq 0 ] || { tail -n 40 "$WS_DIR/run_tests_sanitize.log" >&2; log "sanitized run_tests exited $rc (see $WS_DIR/run_tests_sanitize.log)"; }
+  cd "$REPO_DIR"
+  python3 "$REPO_DIR/scripts/lib/count_results.py" "$b/test_results"
+}
+
 # Makes the built workspace's packages, nodes and messages visible in this shell.
 source_workspace() {
   set +u

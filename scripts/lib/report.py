@@ -225,7 +225,7 @@ def main():
                ("run.bag", "rosbag: states, commands, tf, markers, safety status, clock"),
                ("candump_rt1.log", "RT1's CAN bus, candump format (log2long reads it)"),
                ("candump_rt2.log", "RT2's CAN bus, candump format"),
-               ("link.lcmlog", "the LCM link's traffic (lcm-logger; authenticated envelopes)"),
+               ("link.lcmlog", "the LCM link's traffic (link_recorder, LCM log format; authenticated envelopes)"),
                ("scenario.yaml", "the scenario exactly as the nodes loaded it"),
                ("roslaunch.log", "the launch's console output"),
                ("snapshots/", "offscreen rviz pictures of the headland turns, PNG + JSON (view, poses, states, safety status)"),

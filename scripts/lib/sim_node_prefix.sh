@@ -8,8 +8,10 @@
 #       before it creates its timer: a timer created before the clock's first tick fires on that tick,
 #       one created after it waits for the next tick, which the clock only gives once every participant
 #       has acknowledged: a deadlock at start (see docs/main_job.md).
-#   sim_node_prefix.sh lcm-log URL FILE -- IGNORED...  runs lcm-logger on the link's URL into FILE instead
-#       of the node roslaunch names (roslaunch needs a node type; this records the LCM traffic)
+#   sim_node_prefix.sh lcm-log URL FILE -- IGNORED...  runs link_recorder on the link's URL into FILE
+#       instead of the node roslaunch names (roslaunch needs a node type; this records the LCM traffic
+#       in LCM's log format through the link's hardened udpm parser: lcm-logger's liblcm receive path
+#       is crashed by one datagram, docs/link.md)
 set -euo pipefail
 export PATH="/usr/sbin:/usr/bin:/sbin:/bin:${PATH}"  # Debian python3 and the ROS tools first
 # A package's executable (Debian's ROS has no rosrun).
@@ -51,7 +53,7 @@ PY
     ;;
   lcm-log)
     url="$2"; file="$3"
-    exec lcm-logger --lcm-url="$url" --force "$file"
+    exec "$(tool tractor_coop_link link_recorder)" "$url" "$file"
     ;;
   *)
     echo "usage: sim_node_prefix.sh key FILE -- NODE... | lcm-log URL FILE -- ..." >&2

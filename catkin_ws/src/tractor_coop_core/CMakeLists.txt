@@ -19,7 +19,9 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}
   DEPENDS EIGEN3
+  CFG_EXTRAS tractor_coop_sanitize.cmake
 )
+include(cmake/tractor_coop_sanitize.cmake)
 
 # One library; sources are grouped by topic directory (common, safety, planning, ...).
 # Developers may build a subset while other topics are mid-change:

@@ -280,6 +280,7 @@ void SecureLink::accept(ChannelKind kind, const heartbeat_t& hb, std::int64_t bo
       break;
     case ChannelKind::Heartbeat: {
       ++stats_.accepted_heartbeat;
+      hb_gaps_.push_back(have_peer_heartbeat_ ? now - peer_heartbeat_rx_ns_ : 0);
       hb_times_.push_back(now);
       have_peer_heartbeat_ = true;
       peer_heartbeat_send_ns_ = hb.send_time_ns;
@@ -312,7 +313,10 @@ void SecureLink::accept(ChannelKind kind, const heartbeat_t& hb, std::int64_t bo
 
 void SecureLink::pruneRates(std::int64_t now_ns) const {
   while (!rx_times_.empty() && now_ns - rx_times_.front() > kRateWindowNs) rx_times_.pop_front();
-  while (!hb_times_.empty() && now_ns - hb_times_.front() > kRateWindowNs) hb_times_.pop_front();
+  while (!hb_times_.empty() && now_ns - hb_times_.front() > kRateWindowNs) {
+    hb_times_.pop_front();
+    hb_gaps_.pop_front();
+  }
 }
 
 bool SecureLink::stopRequired() const {
@@ -335,6 +339,11 @@ LinkStats SecureLink::stats() const {
   s.rx_rate_hz = static_cast<double>(rx_times_.size()) * 1e9 / kRateWindowNs;
   s.heartbeat_rate_hz = static_cast<double>(hb_times_.size()) * 1e9 / kRateWindowNs;
   s.last_heartbeat_age_s = watchdog_.silenceSeconds(now);
+  if (have_peer_heartbeat_) {
+    std::int64_t worst = now - peer_heartbeat_rx_ns_;
+    for (const std::int64_t gap : hb_gaps_) worst = std::max(worst, gap);
+    s.heartbeat_age_max_s = worst * 1e-9;
+  }
   s.datagrams = transport_.datagramCounters();
   return s;
 }

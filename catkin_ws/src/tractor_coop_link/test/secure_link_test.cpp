@@ -392,3 +392,21 @@ TEST(LinkOptions, ValidateNamesTheField) {
         << e.what();
   }
 }
+
+TEST_F(LinkPair, HeartbeatAgeMaxCoversTheLongestGapOfTheLastSecond) {
+  EXPECT_EQ(rt2->stats().heartbeat_age_max_s, -1.0);  // no heartbeat yet
+  run(1.5);
+  // Heartbeats every 0.1 s, polled in 10 ms steps: the worst gap is one period.
+  EXPECT_NEAR(rt2->stats().heartbeat_age_max_s, 0.1, 0.011);
+  // rt2 deaf for 0.3 s, then hearing again: the gap stays in the figure for one second.
+  t2->setReceiving(false);
+  run(0.3);
+  t2->setReceiving(true);
+  run(0.2);
+  const LinkStats s = rt2->stats();
+  EXPECT_GE(s.heartbeat_age_max_s, 0.3);
+  EXPECT_LE(s.heartbeat_age_max_s, 0.41);
+  EXPECT_LT(s.last_heartbeat_age_s, 0.11);
+  run(1.1);
+  EXPECT_NEAR(rt2->stats().heartbeat_age_max_s, 0.1, 0.011);
+}

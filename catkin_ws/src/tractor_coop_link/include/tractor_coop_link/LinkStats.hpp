@@ -30,6 +30,10 @@ struct LinkStats {
   double rx_rate_hz = 0.0;         ///< accepted packets per second over the last second
   double heartbeat_rate_hz = 0.0;  ///< accepted heartbeats per second over the last second
   double last_heartbeat_age_s = -1.0;  ///< -1: none yet
+  /// The longest the peer's heartbeats were silent within the last second: the largest gap between
+  /// accepted heartbeats that ended in it, or the current age if larger. -1: none yet. Sampled
+  /// once a second it covers every moment, where last_heartbeat_age_s is one instant.
+  double heartbeat_age_max_s = -1.0;
   /// Round-trip time of heartbeats (from the peer's echo, no clock sync needed); one-way latency
   /// is about half of it. All 0 until the first sample.
   double rtt_last_s = 0.0, rtt_mean_s = 0.0, rtt_max_s = 0.0;

@@ -111,6 +111,7 @@ class SecureLink {
   mutable LinkStats stats_;
   mutable std::deque<std::int64_t> rx_times_;  // accepted packets, last second
   mutable std::deque<std::int64_t> hb_times_;  // accepted heartbeats, last second
+  mutable std::deque<std::int64_t> hb_gaps_;   // gap before each of them (same order)
   std::array<bool, kDropReasonCount> drop_logged_{};
 };
 

@@ -185,6 +185,7 @@ diagnostic_msgs::DiagnosticStatus toDiagnostic(const tractor_coop::LinkStats& s,
   d.values.push_back(kv("rx_rate_hz", str(s.rx_rate_hz)));
   d.values.push_back(kv("heartbeat_rate_hz", str(s.heartbeat_rate_hz)));
   d.values.push_back(kv("last_heartbeat_age_s", str(s.last_heartbeat_age_s)));
+  d.values.push_back(kv("heartbeat_age_max_s", str(s.heartbeat_age_max_s)));
   d.values.push_back(kv("rtt_last_s", str(s.rtt_last_s)));
   d.values.push_back(kv("rtt_mean_s", str(s.rtt_mean_s)));
   d.values.push_back(kv("rtt_max_s", str(s.rtt_max_s)));

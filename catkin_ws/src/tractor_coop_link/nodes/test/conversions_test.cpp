@@ -156,6 +156,12 @@ TEST(LinkConversions, DiagnosticCarriesStateLatencyAndEveryDropReason) {
   s.link_state = "lost";
   s.rtt_mean_s = 0.002;
   s.dropped[static_cast<int>(tractor_coop::DropReason::BadTag)] = 17;
+  s.heartbeat_age_max_s = 0.125;
+  s.datagrams.received = 30;
+  s.datagrams.accepted = 20;
+  s.datagrams.own_echo = 5;
+  s.datagrams.dropped[static_cast<int>(tractor_coop::UdpmDrop::BadFragment)] = 3;
+  s.datagrams.dropped[static_cast<int>(tractor_coop::UdpmDrop::UnknownChannel)] = 2;
   const diagnostic_msgs::DiagnosticStatus d = tl::toDiagnostic(s, "link");
   EXPECT_EQ(d.level, diagnostic_msgs::DiagnosticStatus::ERROR);
   std::map<std::string, std::string> values;
@@ -166,6 +172,15 @@ TEST(LinkConversions, DiagnosticCarriesStateLatencyAndEveryDropReason) {
   EXPECT_EQ(values.at("latency_one_way_est_s"), "0.001");
   for (int r = 0; r < tractor_coop::kDropReasonCount; ++r)
     EXPECT_EQ(values.count(std::string("dropped_") + tractor_coop::dropReasonName(static_cast<tractor_coop::DropReason>(r))), 1u);
+  EXPECT_EQ(values.at("heartbeat_age_max_s"), "0.125");
+  EXPECT_EQ(values.at("udpm_received"), "30");
+  EXPECT_EQ(values.at("udpm_accepted"), "20");
+  EXPECT_EQ(values.at("udpm_own_echo"), "5");
+  EXPECT_EQ(values.at("udpm_dropped_bad_fragment"), "3");
+  EXPECT_EQ(values.at("udpm_dropped_unknown_channel"), "2");
+  EXPECT_EQ(values.at("udpm_dropped_total"), "5");
+  for (int r = 0; r < tractor_coop::kUdpmDropCount; ++r)
+    EXPECT_EQ(values.count(std::string("udpm_dropped_") + tractor_coop::udpmDropName(static_cast<tractor_coop::UdpmDrop>(r))), 1u);
   s.link_state = "healthy";
   EXPECT_EQ(tl::toDiagnostic(s, "link").level, diagnostic_msgs::DiagnosticStatus::OK);
   s.link_state = "recovering";

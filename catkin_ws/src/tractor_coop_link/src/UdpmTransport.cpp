@@ -201,22 +201,19 @@ int UdpmTransport::handle(double timeout_s) {
       throw std::runtime_error("udpm receive on " + url_ + " failed: " + errnoText());
     }
     const std::size_t size = std::min(static_cast<std::size_t>(n), buffer_.size());
-    std::vector<Handler> targets;
     UdpmParsed p;
-    std::string channel;
+    const std::string* channel = nullptr;
     {
-      std::lock_guard<std::mutex> lock(parser_mutex_);
+      std::lock_guard<std::mutex> lock(parser_mutex_);  // publish() may register a channel meanwhile
       p = parser_.parse(buffer_.data(), size);
-      if (p.kind == UdpmParsed::Kind::Accepted) {
-        channel = parser_.channel(p.channel_index);
-        const auto range = handlers_.equal_range(p.channel_index);
-        for (auto it = range.first; it != range.second; ++it) targets.push_back(it->second);
-      }
+      if (p.kind == UdpmParsed::Kind::Accepted) channel = &parser_.channel(p.channel_index);
     }
     count(p);
-    if (p.kind != UdpmParsed::Kind::Accepted) continue;
-    // Handlers run without the lock: they may publish.
-    for (auto& h : targets) h(channel, p.payload, p.payload_size);
+    if (channel == nullptr) continue;
+    // A registered name never changes or moves, and handlers_ is complete before this thread runs
+    // (subscribe()'s contract), so neither needs the lock. Handlers run without it: they may publish.
+    const auto range = handlers_.equal_range(p.channel_index);
+    for (auto it = range.first; it != range.second; ++it) it->second(*channel, p.payload, p.payload_size);
     ++delivered;
   }
   return delivered;

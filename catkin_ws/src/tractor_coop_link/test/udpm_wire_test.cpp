@@ -247,9 +247,14 @@ TEST_F(UdpmWire, ChannelNamesWithoutNulAndOversizedNames) {
 TEST_F(UdpmWire, HundredThousandSeededRandomDatagramsMatchTheReference) {
   std::mt19937_64 rng(20261221);
   bool dense_nul = false;  // per datagram: NUL bytes often (1/8) or rarely (1/256)
-  const auto byte = [&] {
-    const int r = static_cast<int>(rng() % 8);
-    return r == 0 && dense_nul ? char(0) : r == 1 ? char(0xff) : static_cast<char>(rng());
+  // Appends random bytes up to `size`, 8 from each draw; 1/8 of them 0xff, 1/8 NUL when dense.
+  const auto fill = [&](std::string& d, std::size_t size) {
+    std::uint64_t r = 0;
+    for (std::size_t k = d.size(), j = 0; k < size; ++k, ++j) {
+      if (j % 8 == 0) r = rng();
+      const auto b = static_cast<std::uint8_t>(r >> (8 * (j % 8)));
+      d += b < 32 ? (dense_nul ? char(0) : char(b)) : b < 64 ? char(0xff) : static_cast<char>(b);
+    }
   };
   for (int i = 0; i < 100000; ++i) {
     dense_nul = rng() % 2 == 0;
@@ -270,7 +275,7 @@ TEST_F(UdpmWire, HundredThousandSeededRandomDatagramsMatchTheReference) {
       d += u32(sizes[rng() % 7]) + u32(rng() % 3 == 0 ? static_cast<std::uint32_t>(rng()) : static_cast<std::uint32_t>(rng() % 1500));
       d += u16(static_cast<std::uint16_t>(rng() % 3)) + u16(static_cast<std::uint16_t>(rng() % 4));
     }
-    while (d.size() < size) d += byte();
+    fill(d, size);
     if (kind == 3 || rng() % 8 == 0) d.resize(size);
     compare(d);
   }

@@ -62,9 +62,9 @@ class UdpmTransport : public LinkTransport {
   int fd_ = -1;
   std::vector<std::uint8_t> buffer_;  // maxDatagramBytes() + 1: a longer datagram shows as oversized
 
-  mutable std::mutex parser_mutex_;  // parser_ and handlers_ (publish() registers own channels)
+  mutable std::mutex parser_mutex_;  // parser_: publish() registers our own channels on first use
   UdpmParser parser_;
-  std::multimap<int, Handler> handlers_;
+  std::multimap<int, Handler> handlers_;  // complete before handle() runs (subscribe()'s contract)
 
   std::mutex send_mutex_;
   std::uint32_t next_seqno_ = 0;

@@ -3,6 +3,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,7 @@ class UdpmParser {
   int addChannel(const std::string& channel, bool accept);
   /// Index of `channel` or -1.
   int findChannel(const std::string& channel) const;
+  /// The name of a registered channel; the reference stays valid while the parser lives.
   const std::string& channel(int index) const { return channels_.at(index).name; }
   std::size_t channelCount() const { return channels_.size(); }
 
@@ -90,7 +92,7 @@ class UdpmParser {
     bool accept;
   };
   std::size_t max_payload_;
-  std::vector<Channel> channels_;
+  std::deque<Channel> channels_;  // a deque: references to names stay valid as channels are added
 };
 
 /// One LC02 datagram: header (magic, seqno), channel, NUL, payload. Throws std::length_error if

@@ -23,7 +23,7 @@ can_frame makeFrame(canid_t id, const std::vector<std::uint8_t>& data) {
   can_frame f{};
   f.can_id = id;
   f.can_dlc = static_cast<std::uint8_t>(data.size());
-  std::memcpy(f.data, data.data(), data.size());
+  if (!data.empty()) std::memcpy(f.data, data.data(), data.size());  // data() may be null when empty
   return f;
 }
 

@@ -63,6 +63,12 @@ add_library(${PROJECT_NAME}
   src/LinkConfig.cpp
   src/EstopRelay.cpp)
 add_dependencies(${PROJECT_NAME} ${PROJECT_NAME}_lcmgen)
+if(TRACTOR_COOP_SANITIZE)
+  # liblcm's C++ wrapper (lcm-cpp-impl.hpp, instantiated here only) fails UBSan's vptr check in its
+  # subscription callback; LcmTransport is the latency comparison's and the tests' liblcm peer, no
+  # node uses it. Every other check stays on for this file.
+  set_source_files_properties(src/LcmTransport.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
+endif()
 #catkin_lint: ignore_once external_directory
 target_include_directories(${PROJECT_NAME} PUBLIC
   ${PROJECT_SOURCE_DIR}/include ${LCM_GEN_INCLUDE_DIR})

@@ -19,6 +19,7 @@ namespace tractor_coop {
 namespace {
 
 constexpr int kMaxDatagramsPerHandle = 1000;
+constexpr int kDefaultRecvBufBytes = 2 << 20;  // 2 MiB, when the URL names no recv_buf_size
 
 // Digits only, at most 9 of them (no sign, no overflow); -1 otherwise.
 long parseSmallUnsigned(const std::string& s) {
@@ -111,10 +112,10 @@ UdpmTransport::UdpmTransport(const std::string& url, std::size_t max_payload_byt
   const int one = 1, zero = 0;
   // Several processes on one host share the group and port (both link ends, a recorder).
   if (::setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one)) != 0) fail("SO_REUSEADDR");
-  if (address_.recv_buf_size > 0 &&
-      ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &address_.recv_buf_size, sizeof(address_.recv_buf_size)) != 0) {
-    fail("SO_RCVBUF");
-  }
+  // A deep receive queue: under a datagram flood the kernel drops whatever arrives while the queue
+  // is full, genuine heartbeats included. The kernel caps the request at net.core.rmem_max.
+  const int rcvbuf = address_.recv_buf_size > 0 ? address_.recv_buf_size : kDefaultRecvBufBytes;
+  if (::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof(rcvbuf)) != 0) fail("SO_RCVBUF");
   // Bound to the group address itself, and only the groups this socket joined: no unicast to the
   // port and no other group's traffic reaches the parser.
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&group), sizeof(group)) != 0) fail("bind");

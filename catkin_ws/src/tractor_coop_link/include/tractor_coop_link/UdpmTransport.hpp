@@ -18,7 +18,7 @@ struct UdpmAddress {
   std::string group;      ///< dotted IPv4 multicast address (224.0.0.0/4)
   std::uint16_t port = 0;
   int ttl = 0;            ///< 0: never leaves the host; 1: one hop (the two tractor computers)
-  int recv_buf_size = 0;  ///< SO_RCVBUF in bytes, 0 = the kernel's default
+  int recv_buf_size = 0;  ///< SO_RCVBUF in bytes; 0: UdpmTransport asks for 2 MiB (capped by net.core.rmem_max)
 };
 
 /// Parses and checks a udpm URL; throws InvalidInput naming `name` (e.g. "lcm_url") and the URL:

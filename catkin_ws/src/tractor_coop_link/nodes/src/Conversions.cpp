@@ -185,6 +185,7 @@ diagnostic_msgs::DiagnosticStatus toDiagnostic(const tractor_coop::LinkStats& s,
   d.values.push_back(kv("rx_rate_hz", str(s.rx_rate_hz)));
   d.values.push_back(kv("heartbeat_rate_hz", str(s.heartbeat_rate_hz)));
   d.values.push_back(kv("last_heartbeat_age_s", str(s.last_heartbeat_age_s)));
+  d.values.push_back(kv("heartbeat_age_max_s", str(s.heartbeat_age_max_s)));
   d.values.push_back(kv("rtt_last_s", str(s.rtt_last_s)));
   d.values.push_back(kv("rtt_mean_s", str(s.rtt_mean_s)));
   d.values.push_back(kv("rtt_max_s", str(s.rtt_max_s)));
@@ -201,6 +202,15 @@ diagnostic_msgs::DiagnosticStatus toDiagnostic(const tractor_coop::LinkStats& s,
     d.values.push_back(kv(std::string("dropped_") + tractor_coop::dropReasonName(reason), str(s.dropped[r])));
   }
   d.values.push_back(kv("dropped_total", str(s.droppedTotal())));
+  // The receive path in front of the link (UdpmTransport): datagrams refused before any check above.
+  d.values.push_back(kv("udpm_received", str(s.datagrams.received)));
+  d.values.push_back(kv("udpm_accepted", str(s.datagrams.accepted)));
+  d.values.push_back(kv("udpm_own_echo", str(s.datagrams.own_echo)));
+  for (int r = 0; r < tractor_coop::kUdpmDropCount; ++r) {
+    const auto reason = static_cast<tractor_coop::UdpmDrop>(r);
+    d.values.push_back(kv(std::string("udpm_dropped_") + tractor_coop::udpmDropName(reason), str(s.datagrams.dropped[r])));
+  }
+  d.values.push_back(kv("udpm_dropped_total", str(s.datagrams.droppedTotal())));
   return d;
 }
 

@@ -65,6 +65,7 @@
     <arg name="navigator_respawn" value="$(arg navigator_respawn)"/>
     <arg name="navigator_respawn_delay" value="$(arg navigator_respawn_delay)"/>
     <arg name="journal_file" value="$(eval arg('journal_dir') + '/rt1.journal' if arg('journal_dir') else '')"/>
+    <arg name="lockstep_command" value="true"/>
   </include>
   <include file="$(dirname)/include/sim_tractor.launch">
     <arg name="id" value="rt2"/>
@@ -75,6 +76,7 @@
     <arg name="navigator_respawn" value="$(arg navigator_respawn)"/>
     <arg name="navigator_respawn_delay" value="$(arg navigator_respawn_delay)"/>
     <arg name="journal_file" value="$(eval arg('journal_dir') + '/rt2.journal' if arg('journal_dir') else '')"/>
+    <arg name="lockstep_command" value="true"/>
   </include>
 
   <!-- RT1's computer: the link client (RT1 state out, the server's commands in). -->
@@ -89,6 +91,7 @@
     <arg name="key_file" value="$(arg key_file)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
     <arg name="prefix" value="$(arg prefix)"/>
+    <arg name="lockstep_states" value="true"/>
   </include>
 
   <!-- The observer (not part of either tractor): metrics, markers, bag, LCM log. -->
@@ -100,8 +103,7 @@
     <param name="time_limit" value="$(arg time_limit)"/>
     <param name="run_name" value="pair"/>
     <param name="wait_for_link" value="true"/>
-    <!-- The server creates its cycle timer only once sim time is valid (after the first tick). -->
-    <rosparam param="admit">[/rt2/tractor_coop_server]</rosparam>
+    <param name="lockstep_inputs" value="true"/>  <!-- each sample waits for the states, poses, status of its time -->
     <remap from="safety_status" to="rt2/safety_status"/>
   </node>
   <node name="coop_markers" pkg="tractor_coop_viz" type="coop_markers">

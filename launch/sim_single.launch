@@ -45,6 +45,7 @@
     <param name="expected_total_time" value="$(arg expected_total_time)"/>
     <param name="time_limit" value="$(arg time_limit)"/>
     <param name="run_name" value="single"/>
+    <param name="lockstep_inputs" value="true"/>  <!-- each sample waits for the state and pose of its time -->
   </node>
 
   <node if="$(arg record_bag)" name="rosbag_record" pkg="rosbag" type="record"

@@ -7,6 +7,9 @@
   <arg name="key_file"/>
   <arg name="lcm_url"/>
   <arg name="prefix" default="$(dirname)/../../scripts/lib/sim_node_prefix.sh"/>
+  <!-- true on one sim clock with both tractors (sim_pair.launch): each cycle waits for both states
+       of the same cycle (docs/main_job.md); false on RT2's own host (RT1's stamps are another clock's) -->
+  <arg name="lockstep_states" default="false"/>
   <group ns="rt2">
     <node name="tractor_coop_server" pkg="tractor_coop_server" type="tractor_coop_server" required="true"
           launch-prefix="$(arg prefix) key $(arg key_file) --">
@@ -15,6 +18,7 @@
       <param name="peer_id" value="rt1"/>
       <param name="lcm_url" value="$(arg lcm_url)"/>
       <param name="key_file" value="$(arg key_file)"/>
+      <param name="lockstep_states" value="$(arg lockstep_states)"/>
       <remap from="rt2/state" to="state"/>
       <remap from="rt2/coop/command" to="coop/command"/>
       <remap from="rt1/state" to="peer/state"/>

@@ -24,6 +24,9 @@
   <!-- s wall before the restart; longer than sim_clock's silence_timeout lets sim time run without it -->
   <arg name="navigator_respawn_delay" default="1.0"/>
   <arg name="journal_file" default=""/>     <!-- navigator's ~journal_file; "" = none -->
+  <!-- true on one sim clock with the server (sim_pair.launch): each navigator cycle waits for the
+       server's command of the cycle before (docs/main_job.md); false between two hosts (two clocks) -->
+  <arg name="lockstep_command" default="false"/>
 
   <group ns="$(arg id)">
     <node name="ecu_stub" pkg="tractor_coop_can" type="ecu_stub" required="true" output="screen">
@@ -52,6 +55,8 @@
       <param name="scenario_file" value="$(arg scenario)"/>
       <param name="can_driver" value="loopback"/>
       <param name="can_interface" value="$(arg id)_$(arg run_id)"/>
+      <param name="lockstep_pose" value="true"/>  <!-- each cycle waits for the pose of its GNSS epoch -->
+      <param name="lockstep_command" value="$(arg lockstep_command)"/>
       <param if="$(eval journal_file != '')" name="journal_file" value="$(arg journal_file)"/>
     </node>
     <param name="robot_description" command="/usr/bin/python3 $(dirname)/../../scripts/lib/make_urdf.py $(arg tractor_config)"/>

@@ -13,6 +13,10 @@ export ROS_LOG_DIR="${ROS_LOG_DIR:-$ROS_HOME/log}"
 log() { printf '[%s] %s\n' "$(basename "$0")" "$*" >&2; }
 die() { log "error: $*"; exit 1; }
 
+# sim_network_env: the ROS network of a simulation on this host (scripts/lib/sim_network.sh).
+# shellcheck source=sim_network.sh
+source "$REPO_DIR/scripts/lib/sim_network.sh"
+
 # Installs the Debian packages listed in scripts/lib/debian-packages.txt that are not installed yet.
 # A second run finds nothing missing and touches nothing.
 ensure_packages() {

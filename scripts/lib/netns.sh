@@ -33,7 +33,7 @@ netns_setup() {
 netns_wait_master() {
   local deadline=$((SECONDS + $3))
   while [ $SECONDS -lt $deadline ]; do
-    ip netns exec "$1" env ROS_MASTER_URI="http://$2:11311" ROS_IP="$2" rosparam list > /dev/null 2>&1 && return 0
+    ip netns exec "$1" env ROS_MASTER_URI="http://$2:11311" ROS_IP="$2" ROS_HOSTNAME="$2" rosparam list > /dev/null 2>&1 && return 0
     sleep 0.1
   done
   return 1

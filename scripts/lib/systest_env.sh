@@ -1,7 +1,8 @@
 # Sourced by each system test under test/ (`test/<name>_test.sh <junit.xml>`, run by scripts/test):
 # sets OUT (the JUnit file, absolute; default /tmp/<name>.xml), REPO, Debian's PATH first, the ROS
 # environment (inherited from scripts/test, else $TCOOP_WS's or the repository's devel space) and
-# scripts/lib on PYTHONPATH (fault_harness.py, check_util.py); systest_setup_failed.
+# scripts/lib on PYTHONPATH (fault_harness.py, check_util.py), the one-host ROS network (ROS_HOSTNAME
+# 127.0.0.1, scripts/lib/sim_network.sh); systest_setup_failed.
 # usage: source "$(dirname "$0")/../scripts/lib/systest_env.sh" "${1:-}" <name>
 OUT=$(realpath -m "${1:-/tmp/$2.xml}")
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -12,6 +13,8 @@ if ! rospack find tractor_coop_gnss > /dev/null 2>&1; then
   done
 fi
 export PYTHONPATH="$REPO/scripts/lib${PYTHONPATH:+:$PYTHONPATH}"
+# shellcheck source=sim_network.sh
+source "$REPO/scripts/lib/sim_network.sh"
 
 # systest_setup_failed MESSAGE: for a test that cannot even start: $OUT with one failed case "setup"
 # (fault_harness.Report), the message on stderr, exit 1.
@@ -22,3 +25,6 @@ r = Report(sys.argv[1], sys.argv[2]); r.check("setup", False, sys.argv[3]); r.wr
   echo "$SYSTEST_NAME: $1" >&2
   exit 1
 }
+# Simulations on 127.0.0.1 (no host name to resolve); a host where roslaunch cannot start fails here,
+# with the cause, instead of with missing results.
+sim_network_env 2> /dev/null || systest_setup_failed "$(sim_network_problem)"

@@ -75,7 +75,7 @@ target_compile_options(tractor_coop_keygen PRIVATE -Wall -Wextra -Werror)
 
 # ROS side of the link (nodes/): message conversions, LinkEndpoint (link thread, diagnostics), and
 # the link nodes. The cooperation server links tractor_coop_link_ros too.
-add_library(${PROJECT_NAME}_ros nodes/src/Conversions.cpp nodes/src/LinkEndpoint.cpp)
+add_library(${PROJECT_NAME}_ros nodes/src/Conversions.cpp nodes/src/EstopRelayBridge.cpp nodes/src/LinkEndpoint.cpp)
 target_include_directories(${PROJECT_NAME}_ros PUBLIC ${PROJECT_SOURCE_DIR}/nodes/include)
 target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${PROJECT_NAME} ${catkin_LIBRARIES})

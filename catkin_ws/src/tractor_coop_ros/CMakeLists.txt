@@ -14,7 +14,8 @@ catkin_package(
   CATKIN_DEPENDS roscpp tractor_coop_core tractor_coop_msgs geometry_msgs nav_msgs
 )
 
-add_library(${PROJECT_NAME} src/Conversions.cpp src/Job.cpp src/Params.cpp src/SimAcknowledger.cpp)
+add_library(${PROJECT_NAME} src/Conversions.cpp src/Job.cpp src/LockstepCycle.cpp src/LockstepInputs.cpp src/Params.cpp
+            src/SimAcknowledger.cpp)
 target_link_libraries(${PROJECT_NAME} ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME} ${catkin_EXPORTED_TARGETS})
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)
@@ -28,6 +29,8 @@ if(CATKIN_ENABLE_TESTING)
   # Conversions and parameter reading without a roscore (parameters through a rostest below).
   catkin_add_gtest(${PROJECT_NAME}_conversions_test test/conversions_test.cpp)
   target_link_libraries(${PROJECT_NAME}_conversions_test ${PROJECT_NAME} gtest_main)
+  catkin_add_gtest(${PROJECT_NAME}_lockstep_inputs_test test/lockstep_inputs_test.cpp)
+  target_link_libraries(${PROJECT_NAME}_lockstep_inputs_test ${PROJECT_NAME} gtest_main)
   find_package(rostest REQUIRED)
   add_rostest_gtest(${PROJECT_NAME}_params_test test/params.test test/params_test.cpp)
   target_link_libraries(${PROJECT_NAME}_params_test ${PROJECT_NAME})

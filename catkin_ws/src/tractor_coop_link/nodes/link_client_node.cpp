@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
 
     std::mutex mutex;  // server command and hold state, shared by the link thread and ROS callbacks
     std::optional<tractor_coop::CooperationCommand> server_command;
+    ros::Time server_stamp;  // when the server decided it (its clock): a lock-stepped navigator waits by it
     bool link_stop = true;
     std::string link_state = "waiting";
     tractor_coop::EstopRelay estop_relay;
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
     // The command RT1's navigator gets: the server's, overridden by a stop while the link is not healthy.
     const auto publishEffective = [&]() {
       tractor_coop::CooperationCommand c;
+      ros::Time stamp = ros::Time::now();
       if (link_stop) {
         if (server_command) c = *server_command;
         c.stop = true;
@@ -53,17 +55,19 @@ int main(int argc, char** argv) {
         c.wait_reason = link_state == "lost" ? kLinkLostReason : std::string(kLinkLostReason) + " (" + link_state + ")";
       } else if (server_command) {
         c = *server_command;
+        if (!server_stamp.isZero()) stamp = server_stamp;
       } else {
         c.stop = true;
         c.wait_reason = "no command from " + peer + " yet";
       }
-      command_pub.publish(tractor_coop_link_ros::toMessage(c, self, ros::Time::now()));
+      command_pub.publish(tractor_coop_link_ros::toMessage(c, self, stamp));
     };
 
     endpoint.onCommand([&](const tractor_coop_lcm::coop_command_t& m) {
       std::lock_guard<std::mutex> lock(mutex);
       const bool previous = server_command ? server_command->stop : true;
       server_command = tractor_coop_link_ros::fromLcm(m, previous);
+      server_stamp = m.stamp_ns > 0 ? ros::Time().fromNSec(static_cast<std::uint64_t>(m.stamp_ns)) : ros::Time();
       publishEffective();
       const tractor_coop::EstopAction a = estop_relay.incoming(
           {(m.estop & tractor_coop_lcm::coop_command_t::ESTOP_ENGAGED) != 0,

@@ -2,12 +2,15 @@
 // state from the link into RT2's ROS graph (`rt1/state`) and commands for RT1 published in RT2's
 // graph (`rt1/coop/command`) back over the link; sends RT2's own `state` to RT1 as well. While
 // the link watchdog wants the tractors still it commands RT2 to stop (`coop/command`, reason
-// "link lost") and releases it once the link is healthy again.
+// "link lost") and releases it once the link is healthy again. It relays the emergency stop both ways
+// as the server does (EstopRelayBridge, docs/faults.md): RT2's latch (`estop_state`) goes to RT1 in the
+// commands' estop bits, RT1's state flags engage / resume RT2 on `estop` / `estop_resume`.
 #include <ros/ros.h>
 
 #include <mutex>
 
 #include "tractor_coop_link_ros/Conversions.hpp"
+#include "tractor_coop_link_ros/EstopRelayBridge.hpp"
 #include "tractor_coop_link_ros/LinkEndpoint.hpp"
 #include "tractor_coop_link_ros/LinkNodeOptions.hpp"
 #include "tractor_coop_ros/Params.hpp"
@@ -29,10 +32,14 @@ int main(int argc, char** argv) {
       if (stop) c.wait_reason = tractor_coop_link_ros::kLinkLostReason;
       own_command_pub.publish(tractor_coop_link_ros::toMessage(c, self, ros::Time::now()));
     };
+    tractor_coop_link_ros::EstopRelayBridge estop(nh, "link_relay " + self, self, peer);
+
     endpoint.onState([&](const tractor_coop_lcm::tractor_state_t& s) {
+      estop.peerStateFlags(s.flags);
       peer_state_pub.publish(tractor_coop_link_ros::fromLcm(s, peer, options.map_frame));
     });
     endpoint.onStopChange([&](bool stop, const std::string& state) {
+      if (stop) estop.peerLost();
       std::lock_guard<std::mutex> lock(mutex);
       link_stop = stop;
       if (stop)
@@ -43,8 +50,10 @@ int main(int argc, char** argv) {
     });
     ros::Subscriber command_sub = nh.subscribe<tractor_coop_msgs::CoopCommand>(
         peer + "/coop/command", 10, [&](const tractor_coop_msgs::CoopCommand::ConstPtr& m) {
-          endpoint.sendCommand(
-              tractor_coop_link_ros::toLcm(tractor_coop_link_ros::fromMessage(*m), static_cast<std::int64_t>(m->header.stamp.toNSec())));
+          tractor_coop_lcm::coop_command_t c = tractor_coop_link_ros::toLcm(
+              tractor_coop_link_ros::fromMessage(*m), static_cast<std::int64_t>(m->header.stamp.toNSec()));
+          c.estop = estop.commandBits();
+          endpoint.sendCommand(c);
         });
     ros::Subscriber state_sub = nh.subscribe<tractor_coop_msgs::TractorState>(
         "state", 10, [&](const tractor_coop_msgs::TractorState::ConstPtr& m) {

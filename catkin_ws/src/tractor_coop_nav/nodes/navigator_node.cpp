@@ -24,6 +24,7 @@
 #include "tractor_coop_nav/Navigator.hpp"
 #include "tractor_coop_ros/Conversions.hpp"
 #include "tractor_coop_ros/Job.hpp"
+#include "tractor_coop_ros/LockstepCycle.hpp"
 #include "tractor_coop_ros/Params.hpp"
 #include "tractor_coop_ros/SimAcknowledger.hpp"
 
@@ -38,6 +39,12 @@ struct NodeOptions {
   std::string can_driver = "loopback";
   std::string can_interface;
   double control_period = 0.1;
+  // Lock step (sim time): a cycle at t waits for the pose of the GNSS epoch at or before t, and with
+  // lockstep_command for the cooperation command of the server's cycle t - coop_period (docs/main_job.md).
+  bool lockstep_pose = false;
+  bool lockstep_command = false;
+  double gnss_period = 0.1;
+  double coop_period = 0.1;
   std::string map_frame = "map";
   std::string base_frame;
 };
@@ -72,6 +79,10 @@ int main(int argc, char** argv) {
     o.nav.ecu_address = static_cast<std::uint8_t>(address(pnh, "ecu_address", o.nav.ecu_address));
     o.nav.pose_timeout = optionalParam<double>(pnh, "pose_timeout", o.nav.pose_timeout);
     o.nav.robot_speed_limit = job.scenario.formation.v_max;
+    o.lockstep_pose = optionalParam<bool>(pnh, "lockstep_pose", o.lockstep_pose);
+    o.lockstep_command = optionalParam<bool>(pnh, "lockstep_command", o.lockstep_command);
+    o.gnss_period = tractor.gnss.period;
+    o.coop_period = job.scenario.sim.coop_period;
     o.map_frame = optionalParam<std::string>(pnh, "map_frame", o.map_frame);
     o.base_frame = optionalParam<std::string>(pnh, "base_frame", o.nav.tractor_id + "/base_link");
     o.nav.validate();
@@ -125,12 +136,27 @@ int main(int argc, char** argv) {
     plan_pub.publish(tractor_coop_ros::toPath(route, o.map_frame, ros::Time::now()));
     tf2_ros::TransformBroadcaster tf;
     tractor_coop_ros::SimAcknowledger ack(nh, o.control_period);
+    // The cycle body (below) runs through `cycle`: at once in the field, in lock step once its inputs came.
+    std::function<void(const ros::Time&)> runCycle;
+    std::optional<ros::Time> first_cycle;
+    const auto needs = [&](const ros::Time& t) {
+      std::vector<tractor_coop_ros::LockstepNeed> n;
+      constexpr double kEps = 1e-6;
+      if (o.lockstep_pose) n.push_back({"gnss/pose", t.toSec() - o.gnss_period + kEps});
+      // The server's first cycle is one coop period after the first tick (docs/main_job.md).
+      if (o.lockstep_command && first_cycle && t.toSec() >= first_cycle->toSec() + 2.0 * o.coop_period - kEps)
+        n.push_back({"coop/command", t.toSec() - o.coop_period - kEps});
+      return n;
+    };
+    tractor_coop_ros::LockstepCycle cycle(nh, o.lockstep_pose || o.lockstep_command, needs,
+                                          [&](const ros::Time& t) { runCycle(t); });
 
     ros::Subscriber pose_sub = nh.subscribe<geometry_msgs::PoseStamped>(
         "gnss/pose", 10, [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
           navigator.onPose({m->pose.position.x, m->pose.position.y, tractor_coop_ros::yawOf(m->pose.orientation)},
                            m->header.stamp.toSec());
           have_pose = true;
+          cycle.received("gnss/pose", m->header.stamp);
         });
     ros::Subscriber coop_sub = nh.subscribe<tractor_coop_msgs::CoopCommand>(
         "coop/command", 10, [&](const tractor_coop_msgs::CoopCommand::ConstPtr& m) {
@@ -141,6 +167,7 @@ int main(int argc, char** argv) {
           c.skip_turn_step = m->skip_turn_step;
           c.wait_reason = m->reason;
           navigator.onCooperation(c);
+          cycle.received("coop/command", m->header.stamp);
         });
 
     const std::string id = o.nav.tractor_id;
@@ -218,8 +245,8 @@ int main(int argc, char** argv) {
     });
     bool journaled_done = false;
 
-    ros::Timer timer = nh.createTimer(ros::Duration(o.control_period), [&](const ros::TimerEvent& ev) {
-      const ros::Time now = tractor_coop_ros::cycleTime(ev, o.control_period);
+    runCycle = [&](const ros::Time& now) {
+      if (!first_cycle) first_cycle = now;
       navigator.tick(now.toSec());
       const tractor_coop_nav::NavigatorState& s = navigator.state();
       tractor_coop_msgs::TractorState msg;
@@ -305,6 +332,9 @@ int main(int argc, char** argv) {
       t.transform.rotation = p.orientation;
       tf.sendTransform(t);
       ack.done(now);
+    };
+    ros::Timer timer = nh.createTimer(ros::Duration(o.control_period), [&](const ros::TimerEvent& ev) {
+      cycle.due(tractor_coop_ros::cycleTime(ev, o.control_period));
     });
     ROS_INFO("navigator %s: %zu segments, CAN %s:%s, control period %.3f s", id.c_str(), route.segments.size(),
              o.can_driver.c_str(), o.can_interface.c_str(), o.control_period);

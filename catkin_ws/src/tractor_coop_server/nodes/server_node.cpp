@@ -3,20 +3,18 @@
 // RT1's command over the link and RT2's on the local topic, and publishes the safety status. Works
 // on wall time and on the lock-step sim clock (SimAcknowledger after each cycle). Relays the
 // emergency stop between RT2's navigator (rt2/estop_state in, rt2/estop / rt2/estop_resume out) and RT1
-// (EstopRelay: the command's estop bits out, RT1's state flags in); docs/faults.md.
+// (EstopRelayBridge: the command's estop bits out, RT1's state flags in); docs/faults.md.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/ros.h>
 
 #include <mutex>
 
-#include "tractor_coop_link/EstopRelay.hpp"
 #include "tractor_coop_link_ros/Conversions.hpp"
+#include "tractor_coop_link_ros/EstopRelayBridge.hpp"
 #include "tractor_coop_link_ros/LinkEndpoint.hpp"
-#include "tractor_coop_msgs/EmergencyStop.h"
-#include "tractor_coop_msgs/EmergencyStopResume.h"
-#include "tractor_coop_msgs/EmergencyStopState.h"
 #include "tractor_coop_msgs/SafetyStatus.h"
 #include "tractor_coop_ros/Job.hpp"
+#include "tractor_coop_ros/LockstepCycle.hpp"
 #include "tractor_coop_ros/Params.hpp"
 #include "tractor_coop_ros/SimAcknowledger.hpp"
 #include "tractor_coop_server/CooperationServer.hpp"
@@ -43,6 +41,9 @@ int main(int argc, char** argv) {
     so.rt1_antenna = job.scenario.rt1.gnss.antenna_offset.head<2>();
     so.rt2_antenna = job.scenario.rt2.gnss.antenna_offset.head<2>();
     const std::string frame = optionalParam<std::string>(pnh, "map_frame", "map");
+    // Lock step on one sim clock (sim_pair.launch): the cycle at t waits for both tractors' states of
+    // their cycle t. Not between two hosts: RT1's stamps are on the other host's clock.
+    const bool lockstep_states = optionalParam<bool>(pnh, "lockstep_states", false);
     const auto link_options = tractor_coop_link_ros::readLinkEndpointOptions(pnh, "rt2", "rt1");
     const std::string self = link_options.config.options.self_id;
     const std::string peer = link_options.config.options.peer_id;
@@ -61,43 +62,21 @@ int main(int argc, char** argv) {
     ros::Publisher rt2_cmd_pub = nh.advertise<tractor_coop_msgs::CoopCommand>("rt2/coop/command", 10);
     ros::Publisher status_pub = nh.advertise<tractor_coop_msgs::SafetyStatus>("safety_status", 10);
     tractor_coop_ros::SimAcknowledger ack(nh, so.period);
+    std::function<void(const ros::Time&)> runCycle;
+    tractor_coop_ros::LockstepCycle cycle(
+        nh, lockstep_states,
+        [](const ros::Time& t) {
+          return std::vector<tractor_coop_ros::LockstepNeed>{{"rt1/state", t.toSec() - 1e-6}, {"rt2/state", t.toSec() - 1e-6}};
+        },
+        [&](const ros::Time& t) { runCycle(t); });
     const tractor_coop_server::PassTable rt1_passes(job.route("scenario_file", "rt1"));
 
     // Emergency stop relay (RT2's latch <-> RT1 over the link), on the link thread and ROS callbacks.
-    std::mutex estop_mutex;
-    tractor_coop::EstopRelay estop_relay;
-    tractor_coop_msgs::EmergencyStopState rt2_estop;  // last reported by RT2's navigator
-    ros::Publisher estop_pub = nh.advertise<tractor_coop_msgs::EmergencyStop>("rt2/estop", 10);
-    ros::Publisher resume_pub = nh.advertise<tractor_coop_msgs::EmergencyStopResume>("rt2/estop_resume", 10);
-    const auto actOnPeerEstop = [&](tractor_coop::EstopAction a) {
-      if (a == tractor_coop::EstopAction::Engage) {
-        tractor_coop_msgs::EmergencyStop e;
-        e.header.stamp = ros::Time::now();
-        e.source = "link " + peer;
-        e.reason = "emergency stop on " + peer;
-        estop_pub.publish(e);
-        ROS_ERROR("server: emergency stop on %s: stopping %s", peer.c_str(), self.c_str());
-      } else if (a == tractor_coop::EstopAction::Resume) {
-        tractor_coop_msgs::EmergencyStopResume r;
-        r.header.stamp = ros::Time::now();
-        r.source = "link " + peer;
-        resume_pub.publish(r);
-        ROS_WARN("server: emergency stop resumed on %s: resuming %s", peer.c_str(), self.c_str());
-      }
-    };
-    ros::Subscriber estop_state_sub = nh.subscribe<tractor_coop_msgs::EmergencyStopState>(
-        "rt2/estop_state", 10, [&](const tractor_coop_msgs::EmergencyStopState::ConstPtr& m) {
-          std::lock_guard<std::mutex> lock(estop_mutex);
-          rt2_estop = *m;
-          estop_relay.local(m->engaged, m->resumes, ros::WallTime::now().toSec());
-        });
+    tractor_coop_link_ros::EstopRelayBridge estop(nh, "server", self, peer, "rt2/estop_state", "rt2/estop",
+                                                  "rt2/estop_resume");
 
     endpoint.onState([&](const tractor_coop_lcm::tractor_state_t& s) {
-      {
-        std::lock_guard<std::mutex> lock(estop_mutex);
-        actOnPeerEstop(estop_relay.incoming({(s.flags & tractor_coop_lcm::tractor_state_t::FLAG_ESTOP) != 0,
-                                             (s.flags & tractor_coop_lcm::tractor_state_t::FLAG_ESTOP_RESUME) != 0}));
-      }
+      estop.peerStateFlags(s.flags);
       tractor_coop_msgs::TractorState m = tractor_coop_link_ros::fromLcm(s, peer, frame);
       tractor_coop::TractorObservation o = tractor_coop_link_ros::toObservation(m);
       rt1_passes.fill(o);  // the wire has no pass geometry; republish it filled in
@@ -110,6 +89,7 @@ int main(int argc, char** argv) {
         server.observeRt1(o, ros::Time::now().toSec());
       }
       rt1_state_pub.publish(m);
+      cycle.post("rt1/state", m.header.stamp);  // the link thread: the cycle runs on the spinner
     });
     // The cycle holds both on link loss anyway; this stops RT2 at once instead of at the next cycle.
     // Serialises RT2's command publications: a cycle that read "healthy" just before the loss
@@ -117,10 +97,7 @@ int main(int argc, char** argv) {
     std::mutex publish_mutex;
     endpoint.onStopChange([&](bool stop, const std::string& state) {
       if (!stop) return;
-      {
-        std::lock_guard<std::mutex> lock(estop_mutex);
-        estop_relay.peerLost();  // never resumes; RT1 still e-stopped when the link returns engages RT2 again
-      }
+      estop.peerLost();  // never resumes; RT1 still e-stopped when the link returns engages RT2 again
       std::lock_guard<std::mutex> lock(publish_mutex);
       tractor_coop::CooperationCommand hold;
       hold.stop = true;
@@ -130,8 +107,11 @@ int main(int argc, char** argv) {
     });
     ros::Subscriber rt2_sub = nh.subscribe<tractor_coop_msgs::TractorState>(
         "rt2/state", 10, [&](const tractor_coop_msgs::TractorState::ConstPtr& m) {
-          std::lock_guard<std::mutex> lock(mutex);
-          server.observeRt2(tractor_coop_link_ros::toObservation(*m), ros::Time::now().toSec());
+          {
+            std::lock_guard<std::mutex> lock(mutex);
+            server.observeRt2(tractor_coop_link_ros::toObservation(*m), ros::Time::now().toSec());
+          }
+          cycle.received("rt2/state", m->header.stamp);  // may run the cycle, which locks `mutex`
         });
 
     // On sim time, now() is 0 until the first /clock: start the cycle schedule from a real time.
@@ -144,14 +124,8 @@ int main(int argc, char** argv) {
     updater.setHardwareID(self + " cooperation server");
     updater.add("cooperation", [&](diagnostic_updater::DiagnosticStatusWrapper& stat) {
       const tractor_coop_server::ServerCycle& c = last_cycle;
-      bool rt2_engaged = false, peer_engaged = false;
-      std::string rt2_source;
-      {
-        std::lock_guard<std::mutex> lock(estop_mutex);
-        rt2_engaged = rt2_estop.engaged;
-        rt2_source = rt2_estop.source;
-        peer_engaged = estop_relay.peerEngaged();
-      }
+      const bool rt2_engaged = estop.localEngaged(), peer_engaged = estop.peerEngaged();
+      const std::string rt2_source = estop.localSource();
       if (rt2_engaged || peer_engaged)
         stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR,
                      std::string("emergency stop on ") + (rt2_engaged ? self : peer));
@@ -173,8 +147,7 @@ int main(int argc, char** argv) {
       stat.add("estop " + peer, peer_engaged ? "engaged" : "released");
     });
 
-    ros::Timer timer = nh.createTimer(ros::Duration(so.period), [&](const ros::TimerEvent& ev) {
-      const ros::Time now = ev.current_real.isZero() ? ros::Time::now() : ev.current_real;
+    runCycle = [&](const ros::Time& now) {
       std::lock_guard<std::mutex> publish_lock(publish_mutex);
       tractor_coop_server::ServerCycle c;
       {
@@ -182,12 +155,7 @@ int main(int argc, char** argv) {
         c = server.cycle(now.toSec(), !endpoint.stopRequired());
       }
       tractor_coop_lcm::coop_command_t rt1_command = tractor_coop_link_ros::toLcm(c.rt1, static_cast<std::int64_t>(now.toNSec()));
-      {
-        std::lock_guard<std::mutex> lock(estop_mutex);
-        const tractor_coop::EstopSignal e = estop_relay.outgoing(ros::WallTime::now().toSec());
-        rt1_command.estop = static_cast<std::int8_t>((e.engaged ? +tractor_coop_lcm::coop_command_t::ESTOP_ENGAGED : 0) |
-                                                     (e.resume ? +tractor_coop_lcm::coop_command_t::ESTOP_RESUME : 0));
-      }
+      rt1_command.estop = estop.commandBits();
       endpoint.sendCommand(rt1_command);
       last_cycle = c;
       rt1_cmd_pub.publish(tractor_coop_link_ros::toMessage(c.rt1, "rt1", now));
@@ -219,8 +187,16 @@ int main(int argc, char** argv) {
         last_step = c.status.step;
       }
       updater.update();
-      ack.done(ev.current_expected);
+      ack.done(now);
+    };
+    // In lock step every cycle is stamped with its scheduled time (the clock cannot pass it before the
+    // acknowledgement); on wall time with the time it ran.
+    ros::Timer timer = nh.createTimer(ros::Duration(so.period), [&](const ros::TimerEvent& ev) {
+      cycle.due(cycle.enabled() || ev.current_real.isZero() ? ev.current_expected : ev.current_real);
     });
+    // Created at the first tick T0 (above): nothing of this node is due before T0 + period. Saying so
+    // lets the clock leave T0 only once the timer exists, so the cycles fall on T0 + k period in every run.
+    ack.done(ros::Time::now());
 
     endpoint.start();
     ROS_INFO("tractor_coop_server: job %s, %s model, cycle %.3f s, link %s <-> %s on %s", job.scenario.name.c_str(),

@@ -23,6 +23,7 @@
 #include "tractor_coop_msgs/TractorState.h"
 #include "tractor_coop_ros/Conversions.hpp"
 #include "tractor_coop_ros/Job.hpp"
+#include "tractor_coop_ros/LockstepCycle.hpp"
 #include "tractor_coop_ros/Params.hpp"
 #include "tractor_coop_ros/SimAcknowledger.hpp"
 
@@ -45,12 +46,17 @@ struct RecorderNodeOptions {
   bool wait_for_link = false;     // hold the clock until rt1/link_state and rt2/link_state are "healthy"
   std::vector<std::string> admit;  // participants that create their timer only after the first tick
   double admit_period = 0.1;       // s, their timer period
+  // Lock step: the sample at t waits for each tractor's ground truth and state of t and (formation)
+  // the server's safety status of t (from the server's first cycle, one coop period after the first tick).
+  bool lockstep_inputs = false;
+  double coop_period = 0.1;
 };
 
 /// What the recorder last heard about one tractor.
 struct TractorInputs {
   bool have_state = false, have_truth = false;
   tractor_coop_msgs::TractorState state;
+  tractor_coop_msgs::TractorState previous_state;  // the one before `state` (a command may answer it)
   tractor_coop::Pose2 truth;
   int skips = 0;
   bool last_skip = false;
@@ -87,6 +93,8 @@ int main(int argc, char** argv) {
       tractor_coop::failInput(pnh.resolveName("admit"), "<not a list of strings>", "must be a list of node names");
     o.admit_period = optionalParam<double>(pnh, "admit_period", o.admit_period);
     tractor_coop::requireInRange(pnh.resolveName("admit_period"), o.admit_period, 0.001, 10.0);
+    o.lockstep_inputs = optionalParam<bool>(pnh, "lockstep_inputs", o.lockstep_inputs);
+    o.coop_period = job.scenario.sim.coop_period;
     std::filesystem::create_directories(o.out_dir);
     // Files of an earlier run would look like this run's result to whoever waits for them.
     for (const char* f : {"metrics.json", "timeseries.csv", "run_info.json"}) std::filesystem::remove(o.out_dir + "/" + f);
@@ -98,30 +106,54 @@ int main(int argc, char** argv) {
     std::map<std::string, TractorInputs> in;
     int coop_step = 0;
 
+    std::function<void(const ros::Time&)> runSample;
+    std::optional<ros::Time> first_sample;
+    tractor_coop_ros::LockstepCycle cycle(
+        nh, o.lockstep_inputs,
+        [&](const ros::Time& t) {
+          constexpr double kEps = 1e-6;
+          std::vector<tractor_coop_ros::LockstepNeed> n;
+          for (const std::string& id : ids) {
+            n.push_back({id + "/state", t.toSec() - kEps});
+            n.push_back({id + "/ground_truth/pose", t.toSec() - kEps});
+          }
+          if (formation && first_sample && t.toSec() >= first_sample->toSec() + o.coop_period - kEps)
+            n.push_back({"safety_status", t.toSec() - kEps});
+          return n;
+        },
+        [&](const ros::Time& t) { runSample(t); });
+
     std::vector<ros::Subscriber> subs;
     for (const std::string& id : ids) {
       TractorInputs* t = &in[id];
       subs.push_back(nh.subscribe<tractor_coop_msgs::TractorState>(
-          id + "/state", 20, [t](const tractor_coop_msgs::TractorState::ConstPtr& m) {
+          id + "/state", 20, [t, id, &cycle](const tractor_coop_msgs::TractorState::ConstPtr& m) {
+            t->previous_state = t->state;
             t->state = *m;
             t->have_state = true;
+            cycle.received(id + "/state", m->header.stamp);
           }));
       subs.push_back(nh.subscribe<geometry_msgs::PoseStamped>(
-          id + "/ground_truth/pose", 20, [t](const geometry_msgs::PoseStamped::ConstPtr& m) {
+          id + "/ground_truth/pose", 20, [t, id, &cycle](const geometry_msgs::PoseStamped::ConstPtr& m) {
             t->truth = {m->pose.position.x, m->pose.position.y, tractor_coop_ros::yawOf(m->pose.orientation)};
             t->have_truth = true;
+            cycle.received(id + "/ground_truth/pose", m->header.stamp);
           }));
-      // A skip (T_F 7 -> 8) is acted on by the navigator only in T_F 7: count those rising edges.
+      // A skip (T_F 7 -> 8) is acted on by the navigator only in T_F 7: count those rising edges, judged
+      // on the state the command answered (the tractor's next state may have come first).
       subs.push_back(nh.subscribe<tractor_coop_msgs::CoopCommand>(
           id + "/coop/command", 20, [t](const tractor_coop_msgs::CoopCommand::ConstPtr& m) {
-            if (m->skip_turn_step && !t->last_skip && t->have_state && t->state.turn_state == 7) ++t->skips;
+            const tractor_coop_msgs::TractorState& answered =
+                t->state.header.stamp > m->header.stamp ? t->previous_state : t->state;
+            if (m->skip_turn_step && !t->last_skip && t->have_state && answered.turn_state == 7) ++t->skips;
             t->last_skip = m->skip_turn_step;
           }));
     }
     if (formation)
       subs.push_back(nh.subscribe<tractor_coop_msgs::SafetyStatus>(
-          "safety_status", 20, [&coop_step](const tractor_coop_msgs::SafetyStatus::ConstPtr& m) {
+          "safety_status", 20, [&coop_step, &cycle](const tractor_coop_msgs::SafetyStatus::ConstPtr& m) {
             coop_step = m->coop_step;
+            cycle.received("safety_status", m->header.stamp);
           }));
 
     // The link needs about a second of wall time to become healthy; meanwhile the tractors are held,
@@ -234,10 +266,8 @@ int main(int argc, char** argv) {
       ros::shutdown();
     };
 
-    ros::Timer timer = nh.createTimer(ros::Duration(o.sample_period), [&](const ros::TimerEvent& ev) {
-      // Not current_expected: the timer is created before the first /clock, and its first event
-      // carries a stale expected time (it would pend, or admit the server at, a time long past).
-      const ros::Time now = tractor_coop_ros::cycleTime(ev, o.sample_period);
+    runSample = [&](const ros::Time& now) {
+      if (!first_sample) first_sample = now;
       if (finished || !failure.empty()) return;
       if (!gate_open) {  // acknowledged by the wall timer below once the link is up
         pending = now;
@@ -294,6 +324,11 @@ int main(int argc, char** argv) {
         return;
       }
       ack.done(now);
+    };
+    ros::Timer timer = nh.createTimer(ros::Duration(o.sample_period), [&](const ros::TimerEvent& ev) {
+      // Not current_expected: the timer is created before the first /clock, and its first event
+      // carries a stale expected time (it would pend, or admit the server at, a time long past).
+      cycle.due(tractor_coop_ros::cycleTime(ev, o.sample_period));
     });
 
     // Advertised after the timer on purpose: the sim clock's launch-prefix waits for this

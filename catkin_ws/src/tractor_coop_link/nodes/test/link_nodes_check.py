@@ -12,7 +12,8 @@ import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from std_msgs.msg import String
-from tractor_coop_msgs.msg import CoopCommand, TractorState
+from tractor_coop_msgs.msg import (CoopCommand, EmergencyStop, EmergencyStopResume, EmergencyStopState,
+                                   TractorState)
 
 # The polling helpers shared by the Python checks are in the repository's scripts/lib.
 REPO = os.path.realpath(os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "..", "..", ".."))
@@ -47,6 +48,13 @@ class LinkNodesTest(unittest.TestCase):
         cls.rt1_link = Latest("/rt1/link_state", String)
         cls.rt2_link = Latest("/rt2/link_state", String)
         cls.rt1_diag = Latest("/rt1/diagnostics", DiagnosticArray)
+        cls.rt1_estop = Latest("/rt1/estop", EmergencyStop)
+        cls.rt1_resume = Latest("/rt1/estop_resume", EmergencyStopResume)
+        cls.rt2_estop = Latest("/rt2/estop", EmergencyStop)
+        cls.rt2_resume = Latest("/rt2/estop_resume", EmergencyStopResume)
+        # The navigators' latches, as each navigator reports it (latched topic, like the navigator's).
+        cls.rt1_latch_pub = rospy.Publisher("/rt1/estop_state", EmergencyStopState, queue_size=1, latch=True)
+        cls.rt2_latch_pub = rospy.Publisher("/rt2/estop_state", EmergencyStopState, queue_size=1, latch=True)
         cls.rt1_pub = rospy.Publisher("/rt1/state", TractorState, queue_size=10)
         cls.rt2_pub = rospy.Publisher("/rt2/state", TractorState, queue_size=10)
         cls.cmd_pub = rospy.Publisher("/rt2/rt1/coop/command", CoopCommand, queue_size=10)
@@ -72,6 +80,14 @@ class LinkNodesTest(unittest.TestCase):
         c = cls.command
         c.header.stamp = rospy.Time.now()
         cls.cmd_pub.publish(c)
+
+    def _latch_crossed(self, peer_state, what):
+        """Waits until the peer has sent a state (or command) after a latch change: by a state stamped
+        0.3 s later (three 10 Hz cycles), the sender had taken the latch into its flags. A resume given
+        before the peer's engaged flag arrived would be followed by that flag: an engage (edges, not
+        levels; docs/faults.md)."""
+        since = rospy.Time.now() + rospy.Duration(0.3)
+        wait_for(lambda: peer_state.get() is not None and peer_state.get().header.stamp >= since, 5.0, what)
 
     def test_link_nodes(self):
         # Held until paired: both sides tell their own tractor to stop.
@@ -114,6 +130,30 @@ class LinkNodesTest(unittest.TestCase):
                   "latency_one_way_est_s", "send_failures"):
             self.assertIn(k, v)
         rospy.loginfo("link nodes: rtt mean %.3f ms, max %.3f ms", 1e3 * float(v["rtt_mean_s"]), 1e3 * float(v["rtt_max_s"]))
+        # Emergency stops cross the link both ways (docs/faults.md). This test plays both navigators: each
+        # latch is published on estop_state as the navigator would, on its own stop or the relayed one.
+        # RT2's latch -> link_relay's command bits -> link_client publishes RT1's e-stop; RT2's resume ->
+        # RT1's resume (a resume only acts on a side that is engaged); then the other way round.
+        self.rt2_latch_pub.publish(EmergencyStopState(engaged=True, source="operator", engagements=1))
+        wait_for(lambda: self.rt1_estop.get() is not None, 5.0, "RT2's e-stop relayed to RT1 by link_relay")
+        self.assertEqual(self.rt1_estop.get().source, "link rt2")
+        self.rt1_latch_pub.publish(EmergencyStopState(engaged=True, source="link rt2", engagements=1))
+        self._latch_crossed(self.rt1_at_rt2, "RT1's engaged latch at link_relay")
+        self.rt2_latch_pub.publish(EmergencyStopState(engaged=False, engagements=1, resumes=1))
+        wait_for(lambda: self.rt1_resume.get() is not None, 5.0, "RT2's resume relayed to RT1 by link_relay")
+        self.assertEqual(self.rt1_resume.get().source, "link rt2")
+        self.rt1_latch_pub.publish(EmergencyStopState(engaged=False, engagements=1, resumes=1))
+        self._latch_crossed(self.rt1_at_rt2, "RT1's released latch at link_relay")
+        self.assertIsNone(self.rt2_estop.get(), "RT2 e-stopped by its own stop coming back")
+        self.rt1_latch_pub.publish(EmergencyStopState(engaged=True, source="operator", engagements=2, resumes=1))
+        wait_for(lambda: self.rt2_estop.get() is not None, 5.0, "RT1's e-stop relayed to RT2 by link_relay")
+        self.assertEqual(self.rt2_estop.get().source, "link rt1")
+        self.rt2_latch_pub.publish(EmergencyStopState(engaged=True, source="link rt1", engagements=2, resumes=1))
+        self._latch_crossed(self.rt2_at_rt1, "RT2's engaged latch at link_client")
+        self.rt1_latch_pub.publish(EmergencyStopState(engaged=False, engagements=2, resumes=2))
+        wait_for(lambda: self.rt2_resume.get() is not None, 5.0, "RT1's resume relayed to RT2 by link_relay")
+        self.assertEqual(self.rt2_resume.get().source, "link rt1")
+        self.rt2_latch_pub.publish(EmergencyStopState(engaged=False, engagements=2, resumes=2))
         # The relay dies: RT1's client stops RT1 with "link lost" within the watchdog time.
         took = link_lost_stop_after(self.procs["relay"], self.rt1_cmd, "RT1 stopped for link lost")
         rospy.loginfo("link nodes: peer gone -> RT1 stop after %.3f s (watchdog %.2f s)", took, WATCHDOG_S)

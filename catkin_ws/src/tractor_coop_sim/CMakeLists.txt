@@ -47,7 +47,6 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(${PROJECT_NAME}_barrier_test ${PROJECT_NAME} gtest_main)
   find_package(rostest REQUIRED)
   add_rostest(test/sim_clock.test)
-  # The paper's scenario through the whole graph against the batch simulator (about 1-2 min).
-  add_rostest(test/sim_agreement.test)
-  catkin_install_python(PROGRAMS test/sim_clock_test.py test/sim_agreement_check.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  # The graph against the batch simulator: test/sim_agreement_test.sh (a system test of scripts/test).
+  catkin_install_python(PROGRAMS test/sim_clock_test.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()

@@ -140,9 +140,12 @@ class EcuStubNode {
       ack_.done(last_);
       return;
     }
-    const double dt = last_.isZero() ? options_.cycle_period : (now - last_).toSec();
+    // The plant starts at the first tick (no step into it): its clock is ROS time since then, so its
+    // status frames fall on the navigator's cycles, as the batch simulator's speeds do.
+    const bool first = last_.isZero();
+    const double dt = first ? 0.0 : (now - last_).toSec();
     last_ = now;
-    ecu_->step(dt);
+    if (!first) ecu_->step(dt);
     // ROS time of the cycle that took the last valid command (frames are taken at cycle start).
     if (ecu_->lastValidCommandTime() != last_command_plant_) {
       last_command_plant_ = ecu_->lastValidCommandTime();

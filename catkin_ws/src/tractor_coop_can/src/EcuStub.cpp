@@ -114,10 +114,12 @@ void EcuStub::step(double dt) {
   plant_.step(dt);
   if (plant_.speed() < 0.0) reverse_ = true;
   if (plant_.speed() > 0.0) reverse_ = false;
-  if (plant_.time() >= next_status_) {
+  // 1 ns slack: the plant clock is a sum of steps, and a status that slipped a cycle late would give
+  // the navigator a speed one cycle old now and then.
+  if (plant_.time() >= next_status_ - 1e-9) {
     sendStatus();
     // Keep the 100 ms grid; after a long step send once, not a burst.
-    while (next_status_ <= plant_.time()) next_status_ += options_.status_period;
+    while (next_status_ <= plant_.time() + 1e-9) next_status_ += options_.status_period;
   }
 }
 

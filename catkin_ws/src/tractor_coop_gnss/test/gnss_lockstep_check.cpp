@@ -18,6 +18,7 @@
 #include "tractor_coop_core/common/YamlRead.hpp"
 #include "tractor_coop_core/vehicle/GnssImu.hpp"
 #include "tractor_coop_msgs/SimAck.h"
+#include "tractor_coop_ros/LockstepCycle.hpp"
 
 namespace {
 
@@ -30,6 +31,7 @@ struct Observed {
   std::vector<ros::Time> epochs;                           // stamps of the measured poses played
   std::map<ros::Time, ros::Time> pose_after_clock;         // gnss/pose stamp -> last /clock before it
   std::map<std::string, std::vector<tractor_coop_msgs::SimAck>> acks;  // of gnss_sim, gnss_input
+  std::vector<std::pair<ros::Time, ros::Time>> cycles;    // the played navigator's cycle -> pose it ran with
 };
 
 TEST(GnssLockstep, ChainAcknowledgesEveryEpochAndThePoseComesBeforeTheNextEpoch) {
@@ -40,12 +42,17 @@ TEST(GnssLockstep, ChainAcknowledgesEveryEpochAndThePoseComesBeforeTheNextEpoch)
   const double epoch = tractor_coop::GnssParams::fromYaml(tractor_coop::YamlReader::fromFile(tractor_config)).period;
   const ros::Duration epoch_d(epoch);
   const std::string sim_node = ros::names::resolve("gnss_sim"), input_node = ros::names::resolve("gnss_input");
+  // true: the played navigator's cycle at each epoch waits for that epoch's pose, as the navigator does
+  // (LockstepCycle, ~lockstep_pose); false: it runs on whatever pose it has, the old order.
+  const bool navigator_waits = pnh.param("navigator_waits", true);
 
   Observed o;
   ros::Time next_epoch;
   ros::Publisher pose_pub = nh.advertise<geometry_msgs::PoseStamped>("gnss/measured_pose", 10, true);
   ros::Publisher ack_pub = nh.advertise<tractor_coop_msgs::SimAck>("/sim/ack", 10);
+  ros::Time last_acked;
   const auto ack = [&](const ros::Time& t) {
+    last_acked = t;
     tractor_coop_msgs::SimAck a;
     a.node = ros::this_node::getName();
     a.stamp = t;
@@ -56,17 +63,33 @@ TEST(GnssLockstep, ChainAcknowledgesEveryEpochAndThePoseComesBeforeTheNextEpoch)
       "/sim/ack", 1000, [&](const tractor_coop_msgs::SimAck::ConstPtr& m) {
         if (m->node == sim_node || m->node == input_node) o.acks[m->node].push_back(*m);
       });
+  // The played navigator (this node is one participant: ECU and navigator): its cycle at an epoch runs
+  // on the latest gnss/pose and acknowledges the tick; waiting, only once that epoch's pose is in.
+  ros::Time last_pose;
+  tractor_coop_ros::LockstepCycle navigator(
+      nh, navigator_waits,
+      [&](const ros::Time& t) {
+        return std::vector<tractor_coop_ros::LockstepNeed>{{"gnss/pose", t.toSec() - epoch + 1e-6}};
+      },
+      [&](const ros::Time& t) {
+        o.cycles.emplace_back(t, last_pose);
+        ack(t);
+      },
+      30.0);
   ros::Subscriber pose_sub =
       nh.subscribe<geometry_msgs::PoseStamped>("gnss/pose", 1000, [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
         o.pose_after_clock.emplace(m->header.stamp, o.clocks.empty() ? ros::Time() : o.clocks.back());
+        last_pose = m->header.stamp;
+        navigator.received("gnss/pose", m->header.stamp);
       });
+  bool chain_started = false;  // gnss_input publishes once its recover_epochs good fixes are in
   ros::Subscriber clock_sub = nh.subscribe<rosgraph_msgs::Clock>("/clock", 1000, [&](const rosgraph_msgs::Clock::ConstPtr& m) {
     const ros::Time t = m->clock;
     // Hold the start (the clock re-publishes its first time) until this node hears both nodes' acks
     // and gnss_input's pose, so none of their messages is missed here.
     if (o.clocks.empty() && (ack_sub.getNumPublishers() < 3 || pose_sub.getNumPublishers() < 1)) return;
     if (!o.clocks.empty() && t <= o.clocks.back()) {  // re-published while the clock waits: ours may be lost
-      ack(o.clocks.back());
+      if (!last_acked.isZero()) ack(last_acked);  // never the tick of a cycle still waiting
       return;
     }
     o.clocks.push_back(t);
@@ -81,6 +104,11 @@ TEST(GnssLockstep, ChainAcknowledgesEveryEpochAndThePoseComesBeforeTheNextEpoch)
       p.pose.position.y = 5.0;
       p.pose.orientation.w = 1.0;
       pose_pub.publish(p);
+      if (chain_started || !last_pose.isZero()) {
+        chain_started = true;
+        navigator.due(t);  // acknowledges the tick once the cycle ran
+        return;
+      }
     }
     ack(t);
   });
@@ -126,12 +154,24 @@ TEST(GnssLockstep, ChainAcknowledgesEveryEpochAndThePoseComesBeforeTheNextEpoch)
   }
   EXPECT_EQ(poses, expected) << "gnss/pose missing for some epochs or stamped off them";
   // The barrier holds the clock until gnss_input has published an epoch's pose; roscpp then writes
-  // the pose and the ack from its poll thread in either order, so now and then (measured: 0-1 of 191
-  // poses) the pose lands as the clock reaches the next epoch. Never stale for the navigator, though.
+  // the pose and the ack from its poll thread in either order. The navigator's own receipt is what
+  // orders it (below); the arrival lag stays within ~pose_timeout either way.
   EXPECT_LT(worst, kPoseTimeout) << "a pose arrived " << worst << " s after its epoch (navigator ~pose_timeout "
                                  << kPoseTimeout << " s)";
-  ROS_INFO("gnss_lockstep_check: %zu epochs, %zu poses, %d late, worst %.2f s, clock %.2f .. %.2f s", o.epochs.size(),
-           poses.size(), late, worst, o.clocks.front().toSec(), o.clocks.back().toSec());
+  // The navigator's cycle at each epoch ran on that epoch's pose: the last write of the chain is in
+  // the lock step (its receipt holds the clock). Running on what it had, 0-2 cycles of ~190 per run
+  // took the pose of the epoch before.
+  ASSERT_GT(o.cycles.size(), 100u) << "the played navigator ran too few cycles";
+  int stale_cycles = 0;
+  for (const auto& c : o.cycles) {
+    if (c.second != c.first) ++stale_cycles;
+    ROS_INFO_COND(c.second != c.first, "navigator cycle at %.2f s ran on the pose of %.2f s", c.first.toSec(),
+                  c.second.toSec());
+  }
+  EXPECT_EQ(stale_cycles, 0) << "navigator cycles not on their epoch's pose, of " << o.cycles.size();
+  ROS_INFO("gnss_lockstep_check: %zu epochs, %zu poses, %d late, worst %.2f s, %zu navigator cycles, %d stale, "
+           "clock %.2f .. %.2f s", o.epochs.size(), poses.size(), late, worst, o.cycles.size(), stale_cycles,
+           o.clocks.front().toSec(), o.clocks.back().toSec());
 }
 
 }  // namespace

@@ -136,20 +136,45 @@ int main(int argc, char** argv) {
     plan_pub.publish(tractor_coop_ros::toPath(route, o.map_frame, ros::Time::now()));
     tf2_ros::TransformBroadcaster tf;
     tractor_coop_ros::SimAcknowledger ack(nh, o.control_period);
-    // The cycle body (below) runs through `cycle`: at once in the field, in lock step once its inputs came.
-    std::function<void(const ros::Time&)> runCycle;
+    // The cycle runs through `cycle`: at once in the field; in lock step once the pose of its GNSS epoch
+    // came. With lockstep_command (one sim clock with the server, sim_pair.launch) it runs in two
+    // stages, the batch simulator's order: the state as of the new pose is published first (the
+    // server's cycle t decides on it), and the control step follows once the server's command of
+    // cycle t came (`command_stage`), so the command applies in the cycle it was decided for.
+    std::function<void(const ros::Time&)> publishState, controlStep;
     std::optional<ros::Time> first_cycle;
-    const auto needs = [&](const ros::Time& t) {
-      std::vector<tractor_coop_ros::LockstepNeed> n;
-      constexpr double kEps = 1e-6;
-      if (o.lockstep_pose) n.push_back({"gnss/pose", t.toSec() - o.gnss_period + kEps});
-      // The server's first cycle is one coop period after the first tick (docs/main_job.md).
-      if (o.lockstep_command && first_cycle && t.toSec() >= first_cycle->toSec() + 2.0 * o.coop_period - kEps)
-        n.push_back({"coop/command", t.toSec() - o.coop_period - kEps});
-      return n;
+    constexpr double kEps = 1e-6;
+    // The server's cycles: one coop period after the first tick, then every coop period.
+    const auto serverCycleAt = [&](const ros::Time& t) {
+      if (!first_cycle) return false;
+      const double k = (t.toSec() - first_cycle->toSec()) / o.coop_period;
+      return k > 1.0 - kEps && std::fabs(k - std::round(k)) < kEps;
     };
-    tractor_coop_ros::LockstepCycle cycle(nh, o.lockstep_pose || o.lockstep_command, needs,
-                                          [&](const ros::Time& t) { runCycle(t); });
+    tractor_coop_ros::LockstepCycle command_stage(
+        nh, o.lockstep_command,
+        [&](const ros::Time& t) {
+          std::vector<tractor_coop_ros::LockstepNeed> n;
+          if (serverCycleAt(t)) n.push_back({"coop/command", t.toSec() - kEps});
+          return n;
+        },
+        [&](const ros::Time& t) { controlStep(t); });
+    tractor_coop_ros::LockstepCycle cycle(
+        nh, o.lockstep_pose || o.lockstep_command,
+        [&](const ros::Time& t) {
+          std::vector<tractor_coop_ros::LockstepNeed> n;
+          if (o.lockstep_pose) n.push_back({"gnss/pose", t.toSec() - o.gnss_period + kEps});
+          return n;
+        },
+        [&](const ros::Time& t) {
+          if (!first_cycle) first_cycle = t;
+          if (!command_stage.enabled()) {
+            controlStep(t);
+            return;
+          }
+          navigator.observe(t.toSec());
+          publishState(t);
+          command_stage.due(t);
+        });
 
     ros::Subscriber pose_sub = nh.subscribe<geometry_msgs::PoseStamped>(
         "gnss/pose", 10, [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
@@ -167,7 +192,7 @@ int main(int argc, char** argv) {
           c.skip_turn_step = m->skip_turn_step;
           c.wait_reason = m->reason;
           navigator.onCooperation(c);
-          cycle.received("coop/command", m->header.stamp);
+          command_stage.received("coop/command", m->header.stamp);
         });
 
     const std::string id = o.nav.tractor_id;
@@ -245,9 +270,7 @@ int main(int argc, char** argv) {
     });
     bool journaled_done = false;
 
-    runCycle = [&](const ros::Time& now) {
-      if (!first_cycle) first_cycle = now;
-      navigator.tick(now.toSec());
+    publishState = [&](const ros::Time& now) {
       const tractor_coop_nav::NavigatorState& s = navigator.state();
       tractor_coop_msgs::TractorState msg;
       msg.header.stamp = now;
@@ -281,6 +304,11 @@ int main(int argc, char** argv) {
       msg.route_done = s.route_done;
       msg.status = s.status;
       state_pub.publish(msg);
+    };
+    controlStep = [&](const ros::Time& now) {
+      navigator.tick(now.toSec());
+      if (!command_stage.enabled()) publishState(now);
+      const tractor_coop_nav::NavigatorState& s = navigator.state();
 
       if (journal && have_pose) {
         // Where the tractor itself is (vehicle view), journaled every 0.5 m and on each new segment.

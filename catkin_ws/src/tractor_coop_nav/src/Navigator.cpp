@@ -163,6 +163,12 @@ void Navigator::tick(double now) {
   updateState();
 }
 
+void Navigator::observe(double now) {
+  now_ = now;
+  readBus();
+  updateState();
+}
+
 void Navigator::updateState() {
   state_.pose = estimate_;
   state_.speed = ecu_speed_;

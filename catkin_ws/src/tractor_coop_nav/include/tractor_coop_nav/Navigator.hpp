@@ -71,6 +71,10 @@ class Navigator {
 
   /// One control cycle at time `now` (s): reads the ECU's frames, computes and sends the commands.
   void tick(double now);
+  /// The state as of `now` without a control step: reads the ECU's frames and takes the latest pose
+  /// into state() (the follower as after the last tick). What the cooperation decides on when its
+  /// command of this cycle is applied in this cycle's tick, as in the batch simulator (lock step).
+  void observe(double now);
 
   const NavigatorState& state() const { return state_; }
   const tractor_coop::RouteFollower& follower() const { return follower_; }

@@ -24,6 +24,7 @@
 #include "tractor_coop_nav/Navigator.hpp"
 #include "tractor_coop_ros/Conversions.hpp"
 #include "tractor_coop_ros/Job.hpp"
+#include "tractor_coop_ros/LockstepCycle.hpp"
 #include "tractor_coop_ros/Params.hpp"
 #include "tractor_coop_ros/SimAcknowledger.hpp"
 
@@ -38,6 +39,12 @@ struct NodeOptions {
   std::string can_driver = "loopback";
   std::string can_interface;
   double control_period = 0.1;
+  // Lock step (sim time): a cycle at t waits for the pose of the GNSS epoch at or before t, and with
+  // lockstep_command for the cooperation command of the server's cycle t - coop_period (docs/main_job.md).
+  bool lockstep_pose = false;
+  bool lockstep_command = false;
+  double gnss_period = 0.1;
+  double coop_period = 0.1;
   std::string map_frame = "map";
   std::string base_frame;
 };
@@ -73,6 +80,10 @@ int main(int argc, char** argv) {
     o.nav.pose_timeout = optionalParam<double>(pnh, "pose_timeout", o.nav.pose_timeout);
     o.nav.speed_source.timeout = optionalParam<double>(pnh, "speed_source_timeout", o.nav.speed_source.timeout);
     o.nav.robot_speed_limit = job.scenario.formation.v_max;
+    o.lockstep_pose = optionalParam<bool>(pnh, "lockstep_pose", o.lockstep_pose);
+    o.lockstep_command = optionalParam<bool>(pnh, "lockstep_command", o.lockstep_command);
+    o.gnss_period = tractor.gnss.period;
+    o.coop_period = job.scenario.sim.coop_period;
     o.map_frame = optionalParam<std::string>(pnh, "map_frame", o.map_frame);
     o.base_frame = optionalParam<std::string>(pnh, "base_frame", o.nav.tractor_id + "/base_link");
     o.nav.validate();
@@ -126,12 +137,52 @@ int main(int argc, char** argv) {
     plan_pub.publish(tractor_coop_ros::toPath(route, o.map_frame, ros::Time::now()));
     tf2_ros::TransformBroadcaster tf;
     tractor_coop_ros::SimAcknowledger ack(nh, o.control_period);
+    // The cycle runs through `cycle`: at once in the field; in lock step once the pose of its GNSS epoch
+    // came. With lockstep_command (one sim clock with the server, sim_pair.launch) it runs in two
+    // stages, the batch simulator's order: the state as of the new pose is published first (the
+    // server's cycle t decides on it), and the control step follows once the server's command of
+    // cycle t came (`command_stage`), so the command applies in the cycle it was decided for.
+    std::function<void(const ros::Time&)> publishState, controlStep;
+    std::optional<ros::Time> first_cycle;
+    constexpr double kEps = 1e-6;
+    // The server's cycles: one coop period after the first tick, then every coop period.
+    const auto serverCycleAt = [&](const ros::Time& t) {
+      if (!first_cycle) return false;
+      const double k = (t.toSec() - first_cycle->toSec()) / o.coop_period;
+      return k > 1.0 - kEps && std::fabs(k - std::round(k)) < kEps;
+    };
+    tractor_coop_ros::LockstepCycle command_stage(
+        nh, o.lockstep_command,
+        [&](const ros::Time& t) {
+          std::vector<tractor_coop_ros::LockstepNeed> n;
+          if (serverCycleAt(t)) n.push_back({"coop/command", t.toSec() - kEps});
+          return n;
+        },
+        [&](const ros::Time& t) { controlStep(t); });
+    tractor_coop_ros::LockstepCycle cycle(
+        nh, o.lockstep_pose || o.lockstep_command,
+        [&](const ros::Time& t) {
+          std::vector<tractor_coop_ros::LockstepNeed> n;
+          if (o.lockstep_pose) n.push_back({"gnss/pose", t.toSec() - o.gnss_period + kEps});
+          return n;
+        },
+        [&](const ros::Time& t) {
+          if (!first_cycle) first_cycle = t;
+          if (!command_stage.enabled()) {
+            controlStep(t);
+            return;
+          }
+          navigator.observe(t.toSec());
+          publishState(t);
+          command_stage.due(t);
+        });
 
     ros::Subscriber pose_sub = nh.subscribe<geometry_msgs::PoseStamped>(
         "gnss/pose", 10, [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
           navigator.onPose({m->pose.position.x, m->pose.position.y, tractor_coop_ros::yawOf(m->pose.orientation)},
                            m->header.stamp.toSec());
           have_pose = true;
+          cycle.received("gnss/pose", m->header.stamp);
         });
     ros::Subscriber coop_sub = nh.subscribe<tractor_coop_msgs::CoopCommand>(
         "coop/command", 10, [&](const tractor_coop_msgs::CoopCommand::ConstPtr& m) {
@@ -142,6 +193,7 @@ int main(int argc, char** argv) {
           c.skip_turn_step = m->skip_turn_step;
           c.wait_reason = m->reason;
           navigator.onCooperation(c);
+          command_stage.received("coop/command", m->header.stamp);
         });
 
     const std::string id = o.nav.tractor_id;
@@ -225,9 +277,7 @@ int main(int argc, char** argv) {
     });
     bool journaled_done = false;
 
-    ros::Timer timer = nh.createTimer(ros::Duration(o.control_period), [&](const ros::TimerEvent& ev) {
-      const ros::Time now = tractor_coop_ros::cycleTime(ev, o.control_period);
-      navigator.tick(now.toSec());
+    publishState = [&](const ros::Time& now) {
       const tractor_coop_nav::NavigatorState& s = navigator.state();
       tractor_coop_msgs::TractorState msg;
       msg.header.stamp = now;
@@ -261,6 +311,11 @@ int main(int argc, char** argv) {
       msg.route_done = s.route_done;
       msg.status = s.status;
       state_pub.publish(msg);
+    };
+    controlStep = [&](const ros::Time& now) {
+      navigator.tick(now.toSec());
+      if (!command_stage.enabled()) publishState(now);
+      const tractor_coop_nav::NavigatorState& s = navigator.state();
 
       if (journal && have_pose) {
         // Where the tractor itself is (vehicle view), journaled every 0.5 m and on each new segment.
@@ -312,6 +367,9 @@ int main(int argc, char** argv) {
       t.transform.rotation = p.orientation;
       tf.sendTransform(t);
       ack.done(now);
+    };
+    ros::Timer timer = nh.createTimer(ros::Duration(o.control_period), [&](const ros::TimerEvent& ev) {
+      cycle.due(tractor_coop_ros::cycleTime(ev, o.control_period));
     });
     ROS_INFO("navigator %s: %zu segments, CAN %s:%s, control period %.3f s", id.c_str(), route.segments.size(),
              o.can_driver.c_str(), o.can_interface.c_str(), o.control_period);

@@ -170,6 +170,12 @@ void Navigator::tick(double now) {
   updateState();
 }
 
+void Navigator::observe(double now) {
+  now_ = now;
+  readBus();
+  updateState();
+}
+
 void Navigator::updateState() {
   state_.pose = estimate_;
   state_.speed = speed_source_.speed();

@@ -8,6 +8,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FCL REQUIRED IMPORTED_TARGET fcl)
 find_package(ompl REQUIRED)
 find_package(yaml-cpp REQUIRED)
+# Real fields: GDAL/OGR reads the formats, GEOS (C API) does the geometry, GeographicLib projects
+# lon/lat (Debian's libgeographiclib-dev ships no CMake package config; found directly).
+find_package(GDAL REQUIRED)
+find_package(GEOS 3.11 REQUIRED)
+find_path(GeographicLib_INCLUDE_DIR GeographicLib/LocalCartesian.hpp REQUIRED)
+find_library(GeographicLib_LIBRARY NAMES GeographicLib Geographic REQUIRED)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -39,8 +45,9 @@ add_library(${PROJECT_NAME} ${CORE_SOURCES})
 target_include_directories(${PROJECT_NAME} PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_include_directories(${PROJECT_NAME} SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME} PUBLIC Eigen3::Eigen PkgConfig::FCL yaml-cpp PRIVATE ${OMPL_LIBRARIES})
+target_include_directories(${PROJECT_NAME} SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS} ${GeographicLib_INCLUDE_DIR})
+target_link_libraries(${PROJECT_NAME} PUBLIC Eigen3::Eigen PkgConfig::FCL yaml-cpp PRIVATE ${OMPL_LIBRARIES}
+  GDAL::GDAL GEOS::geos_c ${GeographicLib_LIBRARY})
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra -Werror)
 set_target_properties(${PROJECT_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

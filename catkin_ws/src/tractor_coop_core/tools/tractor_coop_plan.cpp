@@ -16,6 +16,7 @@
 #include "tractor_coop_core/common/Validate.hpp"
 #include "tractor_coop_core/common/YamlRead.hpp"
 #include "tractor_coop_core/planning/CoveragePlanner.hpp"
+#include "tractor_coop_core/planning/FieldReport.hpp"
 #include "tractor_coop_core/planning/PlanYaml.hpp"
 
 using namespace tractor_coop;
@@ -265,6 +266,8 @@ void drawPlan(const Plan& plan, const std::string& title, const std::vector<std:
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A GeoJSON/KML/GML/WKT field file: the real-field planner (headland, cells, swaths, coverage).
+  if (argc > 1 && isFieldFileName(argv[1])) return runFieldPlan({argv + 1, argv + argc}, std::cout, std::cerr);
   try {
     const Args args = parseArgs(argc, argv);
     const YamlReader cfg = YamlReader::fromFile(args.config);

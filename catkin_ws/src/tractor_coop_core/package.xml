@@ -11,6 +11,9 @@
   <depend>fcl</depend>
   <depend>ompl</depend>
   <depend>yaml-cpp</depend>
+  <depend>gdal</depend>
+  <depend>geos</depend>
+  <depend>geographiclib</depend>
   <build_depend>libcairo2-dev</build_depend>
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>

@@ -116,6 +116,20 @@ std::vector<std::unique_ptr<OGRGeometry>> readGeometries(const std::string& file
   return polys;
 }
 
+// The first srsName a GML file declares ("" when none): GDAL drops a CRS it cannot resolve, and
+// the coordinates must then be refused, not taken for local metres.
+std::string declaredGmlCrs(const std::string& file) {
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  const auto at = text.find("srsName=");
+  if (at == std::string::npos || at + 9 >= text.size()) return "";
+  const char quote = text[at + 8];
+  const auto end = text.find(quote, at + 9);
+  return end == std::string::npos ? text.substr(at + 9, 40) : text.substr(at + 9, end - at - 9);
+}
+
 std::vector<Eigen::Vector2d> ringPoints(const OGRLinearRing* r) {
   std::vector<Eigen::Vector2d> pts;
   for (int i = 0; i < r->getNumPoints(); ++i) pts.emplace_back(r->getX(i), r->getY(i));
@@ -246,6 +260,8 @@ FieldBoundary readFieldFile(const std::string& path, const FieldFileOptions& opt
       }
     }
     field.geographic = true;
+  } else if (!srs && (suffix == "gml" || suffix == "xml") && !declaredGmlCrs(path).empty()) {
+    fail(path, "unknown CRS '" + declaredGmlCrs(path) + "': GDAL cannot resolve it");
   } else if (srs) {
     const double metres = srs->GetLinearUnits();
     if (std::abs(metres - 1.0) > 1e-9) fail(path, "local CRS in units of " + numText(metres) + " m; use metres");

@@ -90,6 +90,7 @@ int runFieldPlan(const std::vector<std::string>& args, std::ostream& out, std::o
         failInput("argument", a, "is unknown");
       }
     }
+    options.validate();  // a bad option is refused before the file is read
     const std::clock_t t0 = std::clock();
     const FieldBoundary field = readFieldFile(args[0], fileOptions);
     const FieldAreaPlan plan = planFieldArea(field, options);

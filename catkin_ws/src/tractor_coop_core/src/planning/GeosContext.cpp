@@ -65,34 +65,27 @@ double GeosContext::area(const GEOSGeometry* g) const {
   return a;
 }
 
-std::vector<const GEOSGeometry*> GeosContext::polygons(const GEOSGeometry* g) const {
+std::vector<const GEOSGeometry*> GeosContext::parts(const GEOSGeometry* g, int single, int multi) const {
   std::vector<const GEOSGeometry*> out;
   if (GEOSisEmpty_r(ctx_, g) == 1) return out;
   const int type = GEOSGeomTypeId_r(ctx_, g);
-  if (type == GEOS_POLYGON) {
+  if (type == single) {
     out.push_back(g);
-  } else if (type == GEOS_MULTIPOLYGON || type == GEOS_GEOMETRYCOLLECTION) {
+  } else if (type == multi || type == GEOS_GEOMETRYCOLLECTION) {
     const int n = GEOSGetNumGeometries_r(ctx_, g);
     for (int i = 0; i < n; ++i) {
-      for (const GEOSGeometry* p : polygons(GEOSGetGeometryN_r(ctx_, g, i))) out.push_back(p);
+      for (const GEOSGeometry* p : parts(GEOSGetGeometryN_r(ctx_, g, i), single, multi)) out.push_back(p);
     }
   }
   return out;
 }
 
+std::vector<const GEOSGeometry*> GeosContext::polygons(const GEOSGeometry* g) const {
+  return parts(g, GEOS_POLYGON, GEOS_MULTIPOLYGON);
+}
+
 std::vector<const GEOSGeometry*> GeosContext::lines(const GEOSGeometry* g) const {
-  std::vector<const GEOSGeometry*> out;
-  if (GEOSisEmpty_r(ctx_, g) == 1) return out;
-  const int type = GEOSGeomTypeId_r(ctx_, g);
-  if (type == GEOS_LINESTRING) {
-    out.push_back(g);
-  } else if (type == GEOS_MULTILINESTRING || type == GEOS_GEOMETRYCOLLECTION) {
-    const int n = GEOSGetNumGeometries_r(ctx_, g);
-    for (int i = 0; i < n; ++i) {
-      for (const GEOSGeometry* p : lines(GEOSGetGeometryN_r(ctx_, g, i))) out.push_back(p);
-    }
-  }
-  return out;
+  return parts(g, GEOS_LINESTRING, GEOS_MULTILINESTRING);
 }
 
 std::vector<Eigen::Vector2d> GeosContext::points(const GEOSGeometry* ringOrLine) const {

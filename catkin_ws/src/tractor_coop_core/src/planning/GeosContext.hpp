@@ -58,6 +58,8 @@ class GeosContext {
   std::vector<Ring> holes(const GEOSGeometry* polygon) const;
 
  private:
+  // The parts of type `single` of `g`, descending into `multi` and geometry collections.
+  std::vector<const GEOSGeometry*> parts(const GEOSGeometry* g, int single, int multi) const;
   static void onMessage(const char* message, void* self);
   GEOSContextHandle_t ctx_;
   std::string last_error_;

@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "tractor_coop_core/planning/FieldArea.hpp"
 #include "tractor_coop_core/planning/FieldFile.hpp"
+#include "tractor_coop_core/planning/FieldReport.hpp"
 #include "tractor_coop_core/testing/ErrorOf.hpp"
 
 using namespace tractor_coop;
@@ -174,4 +176,31 @@ TEST(FieldFile, DatumIsReadFromTheShippedDatumFile) {
   EXPECT_DOUBLE_EQ(d.latitude_deg, 43.07351);
   EXPECT_DOUBLE_EQ(d.longitude_deg, 141.33832);
   EXPECT_DOUBLE_EQ(d.altitude, 42.5);
+}
+
+TEST(FieldFile, KmlLonLatAtTheShippedDatum) {
+  FieldFileOptions o;
+  o.datum = geoDatumFromYamlFile(kRepo + "/config/field/datum.yaml");
+  const FieldBoundary f = readFieldFile(kRepo + "/config/fields/synthetic/notch_pole_field.kml", o);
+  ASSERT_EQ(f.holes.size(), 1u);
+  EXPECT_NEAR(f.outer.front().norm(), 0.0, 0.01);  // drawn from the datum's corner
+  // 150 m x 100 m less a 30 m x 30 m notch and a 3 m x 3 m pole (vertices rounded to 1e-8 deg).
+  const FieldAreaPlan plan = planFieldArea(f, {});
+  EXPECT_NEAR(plan.coverage.field_area, 150 * 100 - 30 * 30 - 9, 0.005 * 14091);
+}
+
+TEST(FieldReport, ToolPrintsCoverageOrRefusesWithExitTwo) {
+  std::ostringstream out, err;
+  EXPECT_EQ(runFieldPlan({kRepo + "/config/fields/synthetic/pond_field.wkt"}, out, err), 0);
+  EXPECT_NE(out.str().find("coverage: worked "), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("planning time: "), std::string::npos);
+  EXPECT_EQ(err.str(), "");
+  std::ostringstream out2, err2;
+  const std::string bad = kRepo + "/catkin_ws/src/tractor_coop_core/test/data/fields/bad/hole_outside.wkt";
+  EXPECT_EQ(runFieldPlan({bad}, out2, err2), 2);
+  EXPECT_EQ(out2.str(), "") << "nothing is planned";
+  EXPECT_EQ(err2.str().rfind("tractor_coop_plan: " + bad + ": hole 1 lies outside the boundary", 0), 0u) << err2.str();
+  std::ostringstream out3, err3;
+  EXPECT_EQ(runFieldPlan({bad, "--swath-width", "-1"}, out3, err3), 2);
+  EXPECT_NE(err3.str().find("swath_width = -1"), std::string::npos) << err3.str();
 }

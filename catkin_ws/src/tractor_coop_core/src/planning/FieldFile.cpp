@@ -35,7 +35,7 @@ std::string lowerSuffix(const std::string& path) {
 // The only GDAL drivers a suffix may open: a field file never reaches any other parser.
 std::vector<const char*> driversFor(const std::string& suffix) {
   if (suffix == "geojson" || suffix == "json") return {"GeoJSON", nullptr};
-  if (suffix == "kml") return {"KML", "LIBKML", nullptr};
+  if (suffix == "kml") return {"KML", nullptr};  // expat reader; LIBKML could follow network links
   if (suffix == "gml" || suffix == "xml") return {"GML", nullptr};
   return {nullptr};
 }

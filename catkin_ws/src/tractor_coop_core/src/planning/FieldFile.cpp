@@ -51,9 +51,9 @@ struct CplCapture {
   std::string last;
   CplCapture() { CPLPushErrorHandlerEx(&CplCapture::handler, this); }
   ~CplCapture() { CPLPopErrorHandler(); }
-  static void CPL_STDCALL handler(CPLErr, CPLErrorNum, const char* msg) {
+  static void CPL_STDCALL handler(CPLErr e, CPLErrorNum, const char* msg) {
     auto* self = static_cast<CplCapture*>(CPLGetErrorHandlerUserData());
-    if (self && msg) self->last = msg;
+    if (self && msg && e >= CE_Warning) self->last = msg;
   }
 };
 
@@ -112,6 +112,13 @@ std::vector<std::unique_ptr<OGRGeometry>> readGeometries(const std::string& file
         if (!polys[i]->getSpatialReference() && layer->GetSpatialRef()) polys[i]->assignSpatialReference(layer->GetSpatialRef());
       }
     }
+  }
+  // GDAL goes on after problems it only warns about (a CRS PROJ does not know is replaced by the
+  // format's default, WGS84 for GeoJSON): a field file must read without any.
+  if (!capture.last.empty()) {
+    std::string lower = capture.last;
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    fail(file, (lower.find("crs") != std::string::npos ? "unknown CRS: GDAL reports '" : "GDAL reports '") + capture.last + "'");
   }
   return polys;
 }

@@ -150,6 +150,8 @@ TEST(FieldFile, BadFilesAreRefusedNamingFileAndProblem) {
       {"empty.geojson", "is empty: it holds no polygon"},
       {"hole_outside.wkt", "hole 1 lies outside the boundary (or crosses it)"},
       {"unknown_crs.gml", "unknown CRS 'EPSG:999999': GDAL cannot resolve it"},
+      // GDAL would read these coordinates as WGS84 lon/lat after its warning: refused instead.
+      {"unknown_crs.geojson", "unknown CRS: GDAL reports 'PROJ: proj_create: crs not found'"},
       {"degenerate_ring.wkt", "the boundary ring is degenerate: it encloses 0 m^2"},
       {"open_ring.geojson", "the boundary ring is not closed (its first and last vertices differ)"},
       {"line.geojson", "holds a Line String, not a Polygon (a field is one polygon with holes)"},

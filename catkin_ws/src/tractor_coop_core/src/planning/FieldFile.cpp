@@ -75,6 +75,20 @@ void collectPolygons(const std::string& file, const OGRGeometry* g, std::vector<
   }
 }
 
+// The first srsName a GML file declares ("" when none): GDAL drops a CRS it cannot resolve, and
+// the coordinates must then be refused, not taken for local metres.
+std::string declaredGmlCrs(const std::string& file) {
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  const auto at = text.find("srsName=");
+  if (at == std::string::npos || at + 9 >= text.size()) return "";
+  const char quote = text[at + 8];
+  const auto end = text.find(quote, at + 9);
+  return end == std::string::npos ? text.substr(at + 9, 40) : text.substr(at + 9, end - at - 9);
+}
+
 std::vector<std::unique_ptr<OGRGeometry>> readGeometries(const std::string& file, const std::string& suffix) {
   std::vector<std::unique_ptr<OGRGeometry>> polys;
   if (suffix == "wkt") {
@@ -118,23 +132,14 @@ std::vector<std::unique_ptr<OGRGeometry>> readGeometries(const std::string& file
   if (!capture.last.empty()) {
     std::string lower = capture.last;
     std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    fail(file, (lower.find("crs") != std::string::npos ? "unknown CRS: GDAL reports '" : "GDAL reports '") + capture.last + "'");
+    if (lower.find("non closed ring") != std::string::npos) fail(file, "a ring is not closed (its first and last vertices differ)");
+    if (lower.find("crs") != std::string::npos) {
+      const std::string declared = suffix == "gml" || suffix == "xml" ? declaredGmlCrs(file) : "";
+      fail(file, "unknown CRS" + (declared.empty() ? "" : " '" + declared + "'") + ": GDAL reports '" + capture.last + "'");
+    }
+    fail(file, "GDAL reports '" + capture.last + "'");
   }
   return polys;
-}
-
-// The first srsName a GML file declares ("" when none): GDAL drops a CRS it cannot resolve, and
-// the coordinates must then be refused, not taken for local metres.
-std::string declaredGmlCrs(const std::string& file) {
-  std::ifstream in(file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
-  const auto at = text.find("srsName=");
-  if (at == std::string::npos || at + 9 >= text.size()) return "";
-  const char quote = text[at + 8];
-  const auto end = text.find(quote, at + 9);
-  return end == std::string::npos ? text.substr(at + 9, 40) : text.substr(at + 9, end - at - 9);
 }
 
 std::vector<Eigen::Vector2d> ringPoints(const OGRLinearRing* r) {

@@ -149,11 +149,12 @@ TEST(FieldFile, BadFilesAreRefusedNamingFileAndProblem) {
       {"self_intersecting.wkt", "the boundary ring is invalid: self-intersection at (37.5, 37.5)"},
       {"empty.geojson", "is empty: it holds no polygon"},
       {"hole_outside.wkt", "hole 1 lies outside the boundary (or crosses it)"},
-      {"unknown_crs.gml", "unknown CRS 'EPSG:999999': GDAL cannot resolve it"},
+      {"unknown_crs.gml",
+       "unknown CRS 'EPSG:999999': GDAL reports 'PROJ: proj_create_from_database: crs not found'"},
       // GDAL would read these coordinates as WGS84 lon/lat after its warning: refused instead.
       {"unknown_crs.geojson", "unknown CRS: GDAL reports 'PROJ: proj_create: crs not found'"},
       {"degenerate_ring.wkt", "the boundary ring is degenerate: it encloses 0 m^2"},
-      {"open_ring.geojson", "the boundary ring is not closed (its first and last vertices differ)"},
+      {"open_ring.geojson", "a ring is not closed (its first and last vertices differ)"},
       {"line.geojson", "holds a Line String, not a Polygon (a field is one polygon with holes)"},
       {"two_polygons.wkt", "holds 2 polygons; a field file holds one (split it per field)"},
   };

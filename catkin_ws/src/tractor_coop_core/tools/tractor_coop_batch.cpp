@@ -2,6 +2,7 @@
 // metrics.json and timeseries.csv into the output directory.
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -9,7 +10,9 @@
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <vector>
 
+#include "tractor_coop_core/common/CommandLine.hpp"
 #include "tractor_coop_core/common/Validate.hpp"
 #include "tractor_coop_core/sim/BatchSimulator.hpp"
 
@@ -17,7 +20,11 @@ namespace {
 
 void usage(std::ostream& out) {
   out << "usage: tractor_coop_batch --scenario FILE --out DIR [--config-dir DIR] [--seed N] [--no-baseline]\n"
+         "       tractor_coop_batch --scenario FILE --print-ranges [--config-dir DIR]\n"
          "Runs the scenario to the end and writes DIR/metrics.json and DIR/timeseries.csv.\n"
+         "--print-ranges loads the scenario and prints every range its values were checked against,\n"
+         "one line each: file, key, lowest, highest, int|real (tab-separated; a key checked twice\n"
+         "is printed with the intersection), then exits 0 (2 when the scenario is refused).\n"
          "Relative file names in the scenario are looked up next to it, then in --config-dir\n"
          "(default: the scenario directory's parent). Exit 0 on a complete run without collision or\n"
          "deadlock, 1 on a failed run (metrics are still written), 2 on bad usage or input.\n";
@@ -34,12 +41,39 @@ bool makeDir(const std::string& dir) {
   return true;
 }
 
+// Loads the scenario while recording the checked ranges and prints them (intersected per key).
+int printRanges(const std::string& scenario_file, const std::string& config_dir) {
+  std::vector<tractor_coop::CheckedRange> merged;
+  try {
+    tractor_coop::RangeRecorder recorder;
+    tractor_coop::ScenarioOptions::fromFile(scenario_file, config_dir);
+    for (const auto& r : recorder.ranges()) {
+      auto same = std::find_if(merged.begin(), merged.end(),
+                               [&](const tractor_coop::CheckedRange& m) { return m.file == r.file && m.name == r.name; });
+      if (same == merged.end()) {
+        merged.push_back(r);
+      } else {
+        same->lo = std::max(same->lo, r.lo);
+        same->hi = std::min(same->hi, r.hi);
+      }
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "tractor_coop_batch: " << e.what() << "\n";
+    return 2;
+  }
+  for (const auto& r : merged) {
+    std::cout << r.file << '\t' << r.name << '\t' << tractor_coop::formatValue(r.lo) << '\t'
+              << tractor_coop::formatValue(r.hi) << '\t' << (r.integer ? "int" : "real") << '\n';
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string scenario_file, out_dir, config_dir;
-  long seed = -1;
-  bool no_baseline = false;
+  long long seed = -1;
+  bool no_baseline = false, print_ranges = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* opt) -> std::string {
@@ -58,14 +92,16 @@ int main(int argc, char** argv) {
       config_dir = value("--config-dir");
     } else if (a == "--seed") {
       const std::string s = value("--seed");
-      char* end = nullptr;
-      seed = std::strtol(s.c_str(), &end, 10);
-      if (s.empty() || *end != '\0' || seed < 0) {
-        std::cerr << "tractor_coop_batch: --seed = " << s << ": must be an integer >= 0\n";
+      try {
+        seed = static_cast<long long>(tractor_coop::parseUnsignedArg("--seed", s, tractor_coop::SimOptions::kMaxSeed));
+      } catch (const tractor_coop::InvalidInput& e) {
+        std::cerr << "tractor_coop_batch: " << e.what() << "\n";
         return 2;
       }
     } else if (a == "--no-baseline") {
       no_baseline = true;
+    } else if (a == "--print-ranges") {
+      print_ranges = true;
     } else if (a == "-h" || a == "--help") {
       usage(std::cout);
       return 0;
@@ -75,10 +111,11 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (scenario_file.empty() || out_dir.empty()) {
+  if (scenario_file.empty() || (out_dir.empty() && !print_ranges)) {
     usage(std::cerr);
     return 2;
   }
+  if (print_ranges) return printRanges(scenario_file, config_dir);
   try {
     tractor_coop::ScenarioOptions scenario = tractor_coop::ScenarioOptions::fromFile(scenario_file, config_dir);
     if (seed >= 0) scenario.sim.seed = static_cast<std::uint64_t>(seed);

@@ -13,6 +13,7 @@
 #include <tuple>
 #include <vector>
 
+#include "tractor_coop_core/common/CommandLine.hpp"
 #include "tractor_coop_core/common/Validate.hpp"
 #include "tractor_coop_core/common/YamlRead.hpp"
 #include "tractor_coop_core/planning/CoveragePlanner.hpp"
@@ -49,11 +50,7 @@ Args parseArgs(int argc, char** argv) {
     } else if (s == "--order") {
       a.order = value(s);
     } else if (s == "--skip") {
-      const std::string v = value(s);
-      char* end = nullptr;
-      const long k = std::strtol(v.c_str(), &end, 10);
-      if (end == v.c_str() || *end != '\0') failInput("--skip", v, "must be an integer");
-      a.skip = static_cast<int>(k);
+      a.skip = static_cast<int>(parseUnsignedArg("--skip", value(s), PlanOptions::kMaxSkip));
     } else if (s == "--turn-type") {
       a.turn_type = value(s);
     } else if (s == "--png") {
@@ -267,15 +264,19 @@ void drawPlan(const Plan& plan, const std::string& title, const std::vector<std:
 int main(int argc, char** argv) {
   try {
     const Args args = parseArgs(argc, argv);
-    const YamlReader cfg = YamlReader::fromFile(args.config);
-    cfg.rejectUnknownKeys({"field", "planner"});
-    const Field field = Field::fromYaml(cfg.child("field"));
-    YAML::Node plannerNode = cfg.has("planner") ? YAML::Clone(cfg.node()["planner"]) : YAML::Node(YAML::NodeType::Map);
-    if (!args.order.empty()) plannerNode["order"] = args.order;
-    if (args.skip >= 0) plannerNode["skip"] = args.skip;
-    if (!args.turn_type.empty()) plannerNode["turn_type"] = args.turn_type;
-    const PlanOptions options = PlanOptions::fromYaml(YamlReader(plannerNode, "planner"));
-    const Plan plan = args.single ? planSingle(field, options) : planFormation(field, options);
+    // The whole load and plan reads the config: an error names the file.
+    const auto [field, options, plan] = readConfigFile(args.config, [&] {
+      const YamlReader cfg = YamlReader::fromFile(args.config);
+      cfg.rejectUnknownKeys({"field", "planner"});
+      Field f = Field::fromYaml(cfg.child("field"));
+      YAML::Node plannerNode = cfg.has("planner") ? YAML::Clone(cfg.node()["planner"]) : YAML::Node(YAML::NodeType::Map);
+      if (!args.order.empty()) plannerNode["order"] = args.order;
+      if (args.skip >= 0) plannerNode["skip"] = args.skip;
+      if (!args.turn_type.empty()) plannerNode["turn_type"] = args.turn_type;
+      PlanOptions o = PlanOptions::fromYaml(YamlReader(plannerNode, "planner"));
+      Plan p = args.single ? planSingle(f, o) : planFormation(f, o);
+      return std::make_tuple(std::move(f), std::move(o), std::move(p));
+    });
 
     const FieldSpec& fs = field.spec();
     std::cout << "field: " << (fs.shape == FieldSpec::Shape::Rectangle ? "rectangle" : "polygon") << ", "
@@ -361,6 +362,9 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const InvalidInput& e) {
     std::cerr << "tractor_coop_plan: " << e.what() << "\n" << kUsage;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "tractor_coop_plan: error: " << e.what() << "\n";
     return 2;
   }
 }

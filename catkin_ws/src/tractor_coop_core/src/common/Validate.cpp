@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
+#include <vector>
 
 namespace tractor_coop {
 
@@ -45,13 +47,42 @@ double requireNonNegative(const std::string& name, double value) {
   return value;
 }
 
-double requireInRange(const std::string& name, double value, double lo, double hi) {
-  requireFinite(name, value);
+namespace {
+
+thread_local RangeRecorder* t_recorder = nullptr;
+thread_local std::vector<std::string> t_files;
+
+void record(const std::string& name, double lo, double hi, bool integer) {
+  if (t_recorder != nullptr) t_recorder->add({ConfigFileScope::current(), name, lo, hi, integer});
+}
+
+}  // namespace
+
+double requireInRange(const std::string& name, double value, double lo, double hi, const std::string& bound_note) {
+  record(name, lo, hi, false);
+  const std::string range = "[" + formatValue(lo) + ", " + formatValue(hi) + "]";
+  const std::string note = bound_note.empty() ? "" : " (" + bound_note + ")";
+  if (!std::isfinite(value)) failInput(name, formatValue(value), "must be a finite number in " + range + note);
+  if (value < lo || value > hi) failInput(name, formatValue(value), "must be in " + range + note);
+  return value;
+}
+
+long long requireIntInRange(const std::string& name, long long value, long long lo, long long hi) {
+  record(name, static_cast<double>(lo), static_cast<double>(hi), true);
   if (value < lo || value > hi) {
-    failInput(name, formatValue(value),
-              "must be in [" + formatValue(lo) + ", " + formatValue(hi) + "]");
+    failInput(name, std::to_string(value), "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
   return value;
 }
+
+RangeRecorder::RangeRecorder() { t_recorder = this; }
+
+RangeRecorder::~RangeRecorder() { t_recorder = nullptr; }
+
+ConfigFileScope::ConfigFileScope(const std::string& file) { t_files.push_back(file); }
+
+ConfigFileScope::~ConfigFileScope() { t_files.pop_back(); }
+
+std::string ConfigFileScope::current() { return t_files.empty() ? std::string() : t_files.back(); }
 
 }  // namespace tractor_coop

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "tractor_coop_core/common/Validate.hpp"
 
@@ -9,14 +10,84 @@ namespace tractor_coop {
 
 YamlReader::YamlReader(YAML::Node node, std::string path) : node_(std::move(node)), path_(std::move(path)) {}
 
-YamlReader YamlReader::fromFile(const std::string& file) {
-  try {
-    return YamlReader(YAML::LoadFile(file), "");
-  } catch (const YAML::BadFile&) {
-    failInput("config file", file, "cannot be opened");
-  } catch (const YAML::Exception& e) {
-    failInput("config file", file, std::string("is not valid YAML: ") + e.what());
+namespace {
+
+std::string kindOf(const YAML::Node& n) {
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a map";
+  if (n.IsNull()) return "null";
+  return "a scalar";
+}
+
+std::string flowText(const YAML::Node& n) {
+  YAML::Emitter e;
+  e.SetSeqFormat(YAML::Flow);
+  e.SetMapFormat(YAML::Flow);
+  e << n;
+  return e.c_str();
+}
+
+// yaml-cpp keeps both entries of a repeated key and lets lookups see only one, and it accepts keys
+// that are lists or maps, which no reader can name: both are refused here, at every level.
+void checkStructure(const YAML::Node& n, const std::string& path) {
+  if (n.IsMap()) {
+    std::map<std::string, int> first_line;
+    for (const auto& kv : n) {
+      const int line = kv.first.Mark().line + 1;
+      if (!kv.first.IsScalar()) {
+        failInput((path.empty() ? "" : path + ".") + flowText(kv.first), "<" + kindOf(kv.first) + " as key>",
+                  "a key must be a plain name (line " + std::to_string(line) + ")");
+      }
+      const std::string key = kv.first.Scalar();
+      const std::string child = path.empty() ? key : path + "." + key;
+      const auto seen = first_line.emplace(key, line);
+      if (!seen.second) {
+        failInput(child, "<duplicate key>",
+                  "appears twice in one map (lines " + std::to_string(seen.first->second) + " and " +
+                      std::to_string(line) + "); give it once");
+      }
+      checkStructure(kv.second, child);
+    }
+  } else if (n.IsSequence()) {
+    std::size_t i = 0;
+    for (const auto& item : n) checkStructure(item, path + "[" + std::to_string(i++) + "]");
   }
+}
+
+}  // namespace
+
+YamlReader YamlReader::fromFile(const std::string& file) {
+  YAML::Node root;
+  // Errors about the file as a whole name it as the value ("config file = <file>: ..."); they are
+  // marked as naming the file so readConfigFile does not name it twice.
+  try {
+    try {
+      root = YAML::LoadFile(file);
+    } catch (const YAML::BadFile&) {
+      failInput("config file", file, "cannot be opened");
+    } catch (const YAML::Exception& e) {
+      failInput("config file", file, std::string("is not valid YAML: ") + e.what());
+    }
+    if (!root.IsDefined() || root.IsNull()) failInput("config file", file, "is empty (no YAML content)");
+    if (!root.IsMap()) failInput("config file", file, "must hold a map of keys, holds " + kindOf(root));
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(InvalidInput::NamesFile{}, file, e.what());
+  }
+  readConfigFile(file, [&] { checkStructure(root, ""); });
+  return YamlReader(root, "");
+}
+
+YamlReader YamlReader::fromText(const std::string& text, const std::string& what) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    failInput(what, "<text>", std::string("is not valid YAML: ") + e.what());
+  }
+  if (!root.IsDefined() || root.IsNull()) failInput(what, "<text>", "is empty (no YAML content)");
+  if (!root.IsMap()) failInput(what, "<text>", "must hold a map of keys, holds " + kindOf(root));
+  checkStructure(root, "");
+  return YamlReader(root, "");
 }
 
 bool YamlReader::has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined(); }
@@ -65,6 +136,22 @@ int YamlReader::getInt(const std::string& key) const {
 }
 
 int YamlReader::getInt(const std::string& key, int fallback) const { return has(key) ? getInt(key) : fallback; }
+
+double YamlReader::getDoubleIn(const std::string& key, double lo, double hi) const {
+  return requireInRange(name(key), getDouble(key), lo, hi);
+}
+
+double YamlReader::getDoubleIn(const std::string& key, double lo, double hi, double fallback) const {
+  return requireInRange(name(key), getDouble(key, fallback), lo, hi);
+}
+
+int YamlReader::getIntIn(const std::string& key, int lo, int hi) const {
+  return static_cast<int>(requireIntInRange(name(key), getInt(key), lo, hi));
+}
+
+int YamlReader::getIntIn(const std::string& key, int lo, int hi, int fallback) const {
+  return static_cast<int>(requireIntInRange(name(key), getInt(key, fallback), lo, hi));
+}
 
 bool YamlReader::getBool(const std::string& key, bool fallback) const {
   if (!has(key)) return fallback;

@@ -31,16 +31,16 @@ TrackerParams TrackerParams::fromYaml(const YamlReader& tractor) {
                        "dead_time_compensation", "stop_decel", "creep_speed", "end_tolerance",
                        "steer_ready_tolerance"});
   TrackerParams t;
-  t.bandwidth = requirePositive(r.name("bandwidth"), r.getDouble("bandwidth"));
-  t.damping = requirePositive(r.name("damping"), r.getDouble("damping"));
-  t.max_approach_angle =
-      requireInRange(r.name("max_approach_angle_deg"), r.getDouble("max_approach_angle_deg"), 3.0, 85.0) * kDegToRad;
-  t.curvature_preview_time = requireNonNegative(r.name("curvature_preview_time"), r.getDouble("curvature_preview_time"));
+  // Bounds of a tracker that still follows a 2.2 m swath (docs/simulator.md, "Parameter ranges").
+  t.bandwidth = r.getDoubleIn("bandwidth", 0.05, 5.0);
+  t.damping = r.getDoubleIn("damping", 0.3, 3.0);
+  t.max_approach_angle = r.getDoubleIn("max_approach_angle_deg", 3.0, 85.0) * kDegToRad;
+  t.curvature_preview_time = r.getDoubleIn("curvature_preview_time", 0.0, 5.0);
   t.dead_time_compensation = r.getBool("dead_time_compensation", true);
-  t.stop_decel = requirePositive(r.name("stop_decel"), r.getDouble("stop_decel"));
-  t.creep_speed = requireNonNegative(r.name("creep_speed"), r.getDouble("creep_speed"));
-  t.end_tolerance = requirePositive(r.name("end_tolerance"), r.getDouble("end_tolerance"));
-  t.steer_ready_tolerance = requirePositive(r.name("steer_ready_tolerance"), r.getDouble("steer_ready_tolerance"));
+  t.stop_decel = r.getDoubleIn("stop_decel", 0.05, 2.0);
+  t.creep_speed = r.getDoubleIn("creep_speed", 0.0, 0.5);
+  t.end_tolerance = r.getDoubleIn("end_tolerance", 0.005, 1.0);
+  t.steer_ready_tolerance = r.getDoubleIn("steer_ready_tolerance", 0.001, 0.5);
   t.validate(r.path());
   return t;
 }

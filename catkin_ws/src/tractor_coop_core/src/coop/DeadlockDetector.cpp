@@ -12,8 +12,10 @@ void DeadlockOptions::validate(const std::string& name) const {
 DeadlockOptions DeadlockOptions::fromYaml(const YamlReader& r) {
   r.rejectUnknownKeys({"timeout", "move_epsilon", "throw_on_deadlock"});
   DeadlockOptions o;
-  o.timeout = r.getDouble("timeout", o.timeout);
-  o.move_epsilon = r.getDouble("move_epsilon", o.move_epsilon);
+  // Longer than any cooperative wait (the circle model's are about 50 s), shorter than an hour.
+  o.timeout = r.getDoubleIn("timeout", 10.0, 3600.0, o.timeout);
+  // Above GNSS noise, below a tractor length.
+  o.move_epsilon = r.getDoubleIn("move_epsilon", 0.01, 5.0, o.move_epsilon);
   o.throw_on_deadlock = r.getBool("throw_on_deadlock", o.throw_on_deadlock);
   o.validate(r.path());
   return o;

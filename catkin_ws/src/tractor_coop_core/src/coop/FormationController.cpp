@@ -36,7 +36,7 @@ void FormationOptions::validate(const std::string& name) const {
   requirePositive(name + ".eq17.design_speed", design_speed);
   requirePositive(name + ".eq17.min_speed", min_speed);
   requirePositive(name + ".eq17.t_em_stop", t_em_stop);
-  requirePositive(name + ".set_spacing", set_spacing);
+  requireInRange(name + ".set_spacing", set_spacing, 0.0, kMaxSetSpacing);
   requireNonNegative(name + ".gains.kp", kp);
   requireNonNegative(name + ".gains.ki", ki);
   requireNonNegative(name + ".gains.kd", kd);
@@ -49,11 +49,13 @@ void FormationOptions::validate(const std::string& name) const {
   const double min = minSpacing();
   if (set_spacing < min) {
     failInput(name + ".set_spacing", formatValue(set_spacing),
-              "is below the Eq. 17 minimum " + formatValue(min) + " m (RT1.l_rear " + formatValue(rt1_l_rear) +
-                  " + RT2.l_front " + formatValue(rt2_l_front) + " + 0.5 * " + formatValue(min_speed) + " m/s * " +
+              "is below the Eq. 17 minimum " + formatValue(min) + " m (rt1's footprint.l_rear " + formatValue(rt1_l_rear) +
+                  " + rt2's footprint.l_front " + formatValue(rt2_l_front) + " + 0.5 * " + formatValue(min_speed) + " m/s * " +
                   formatValue(t_em_stop) + " s = " + formatValue(raw_min) + " m" +
                   (round_up_to_metre ? ", rounded up" : "") + ")");
   }
+  // Recorded as the range [Eq. 17 minimum, kMaxSetSpacing] (the message above says why the minimum).
+  requireInRange(name + ".set_spacing", set_spacing, min, kMaxSetSpacing);
 }
 
 FormationOptions FormationOptions::fromYaml(const YamlReader& r, const TractorFootprint& rt1,
@@ -65,23 +67,24 @@ FormationOptions FormationOptions::fromYaml(const YamlReader& r, const TractorFo
   if (r.has("eq17")) {
     const YamlReader e = r.child("eq17");
     e.rejectUnknownKeys({"design_speed_kmh", "min_speed", "t_em_stop", "round_up_to_metre"});
-    o.design_speed = e.getDouble("design_speed_kmh", o.design_speed / kKmhToMs) * kKmhToMs;
-    o.min_speed = e.getDouble("min_speed", o.min_speed);
-    o.t_em_stop = e.getDouble("t_em_stop", o.t_em_stop);
+    o.design_speed = e.getDoubleIn("design_speed_kmh", 1.0, 60.0, o.design_speed / kKmhToMs) * kKmhToMs;
+    o.min_speed = e.getDoubleIn("min_speed", 0.1, 10.0, o.min_speed);
+    o.t_em_stop = e.getDoubleIn("t_em_stop", 0.5, 30.0, o.t_em_stop);
     o.round_up_to_metre = e.getBool("round_up_to_metre", o.round_up_to_metre);
   }
   if (r.has("gains")) {
     const YamlReader g = r.child("gains");
     g.rejectUnknownKeys({"kp", "ki", "kd", "derivative_filter_tau", "integral_limit"});
-    o.kp = g.getDouble("kp", o.kp);
-    o.ki = g.getDouble("ki", o.ki);
-    o.kd = g.getDouble("kd", o.kd);
-    o.derivative_filter_tau = g.getDouble("derivative_filter_tau", o.derivative_filter_tau);
-    o.integral_limit = g.getDouble("integral_limit", o.integral_limit);
+    o.kp = g.getDoubleIn("kp", 0.0, 10.0, o.kp);
+    o.ki = g.getDoubleIn("ki", 0.0, 1.0, o.ki);
+    o.kd = g.getDoubleIn("kd", 0.0, 10.0, o.kd);
+    o.derivative_filter_tau = g.getDoubleIn("derivative_filter_tau", 0.0, 10.0, o.derivative_filter_tau);
+    o.integral_limit = g.getDoubleIn("integral_limit", 0.001, 1.0, o.integral_limit);
   }
-  o.v_set = r.getDouble("v_set_kmh", o.v_set / kKmhToMs) * kKmhToMs;
-  o.v_max = r.getDouble("v_max_kmh", o.v_max / kKmhToMs) * kKmhToMs;
-  o.set_spacing = r.has("set_spacing") ? r.getDouble("set_spacing") : o.defaultSpacing();
+  // Ranges: docs/simulator.md, "Parameter ranges"; the Eq. 17 minimum spacing is checked in validate().
+  o.v_set = r.getDoubleIn("v_set_kmh", 0.5, 40.0, o.v_set / kKmhToMs) * kKmhToMs;
+  o.v_max = r.getDoubleIn("v_max_kmh", 0.5, 60.0, o.v_max / kKmhToMs) * kKmhToMs;
+  o.set_spacing = r.getDoubleIn("set_spacing", 0.0, kMaxSetSpacing, o.defaultSpacing());
   o.validate(r.path());
   return o;
 }

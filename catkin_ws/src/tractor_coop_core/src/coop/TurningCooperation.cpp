@@ -105,14 +105,15 @@ CooperationOptions CooperationOptions::fromYaml(const YamlReader& r, double set_
                        "rt1_wait_limit", "release_rt1_wait_on_zone_block", "parallel_tolerance", "deadlock"});
   CooperationOptions o;
   if (r.has("safety_model")) o.model = parseSafetyModel(r.getString("safety_model"), r.name("safety_model"));
-  o.zone_limit_rectangle = r.getDouble("zone_limit_rectangle", o.zone_limit_rectangle);
-  o.zone_limit_circle = r.getDouble("zone_limit_circle", o.zone_limit_circle);
-  o.zone_hysteresis = r.getDouble("zone_hysteresis", o.zone_hysteresis);
-  o.prediction_horizon = r.getDouble("prediction_horizon", o.prediction_horizon);
-  o.rt2_d2_limit = r.getDouble("rt2_d2_limit", o.rt2_d2_limit);
-  o.rt1_wait_limit = r.getDouble("rt1_wait_limit", set_spacing);
+  // Ranges: docs/simulator.md, "Parameter ranges".
+  o.zone_limit_rectangle = r.getDoubleIn("zone_limit_rectangle", 0.0, 5.0, o.zone_limit_rectangle);
+  o.zone_limit_circle = r.getDoubleIn("zone_limit_circle", 0.0, 5.0, o.zone_limit_circle);
+  o.zone_hysteresis = r.getDoubleIn("zone_hysteresis", 0.0, 2.0, o.zone_hysteresis);
+  o.prediction_horizon = r.getDoubleIn("prediction_horizon", 0.0, 30.0, o.prediction_horizon);
+  o.rt2_d2_limit = r.getDoubleIn("rt2_d2_limit", 0.0, 20.0, o.rt2_d2_limit);
+  o.rt1_wait_limit = r.getDoubleIn("rt1_wait_limit", 1.0, FormationOptions::kMaxSetSpacing, set_spacing);
   o.release_rt1_wait_on_zone_block = r.getBool("release_rt1_wait_on_zone_block", o.release_rt1_wait_on_zone_block);
-  o.parallel_tolerance = r.getDouble("parallel_tolerance", o.parallel_tolerance);
+  o.parallel_tolerance = r.getDoubleIn("parallel_tolerance", 0.0, 1.5707963267948966, o.parallel_tolerance);
   if (r.has("deadlock")) o.deadlock = DeadlockOptions::fromYaml(r.child("deadlock"));
   o.validate(r.path());
   return o;

@@ -45,6 +45,36 @@ int rt1SideOffset(const std::vector<int>& passes, std::size_t i, PlanOptions::Fo
   return passes[i - 1] > passes[i] ? 1 : 0;
 }
 
+// Refuses, before any point is allocated, a plan that would hold more than kMaxPlanPoses poses:
+// each pass needs length / pass_point_spacing points, each turn at most its legs, a full circle
+// and the jump across, over turn_point_spacing.
+void checkPlanSize(const Field& field, const PlanOptions& o, bool formation, const PassOrder& order) {
+  double pass_length = 0.0, pass_poses = 0.0;
+  for (const auto& s : field.swaths()) {
+    pass_length = std::max(pass_length, s.length());
+    pass_poses += std::ceil(s.length() / o.pass_point_spacing) + 1.0;
+  }
+  const double pass_width = (formation ? 2.0 : 1.0) * field.spec().swath_width;
+  double jump = 1.0;
+  for (std::size_t i = 1; i < order.passes.size(); ++i) {
+    jump = std::max(jump, static_cast<double>(std::abs(order.passes[i] - order.passes[i - 1])));
+  }
+  const double turns = static_cast<double>(order.passes.size() > 0 ? order.passes.size() - 1 : 0) * (formation ? 2 : 1);
+  const double turn_length = o.lead_in + o.settle + o.back_up + 2.0 * M_PI * o.min_turn_radius + (jump + 1.0) * pass_width;
+  const double turn_poses = turns * (std::ceil(turn_length / o.turn_point_spacing) + 1.0);
+  const double poses = pass_poses + turn_poses;
+  if (poses > PlanOptions::kMaxPlanPoses) {
+    failInput("plan size", numText(std::round(poses)) + " poses",
+              "over the budget of " + numText(PlanOptions::kMaxPlanPoses) + " poses: " +
+                  std::to_string(field.swaths().size()) + " swaths (field.swaths / field.width, field.swath_width = " +
+                  numText(field.spec().swath_width) + " m) of up to " + numText(std::round(pass_length * 1000) / 1000) +
+                  " m (field.row_length) every planner.pass_point_spacing = " + numText(o.pass_point_spacing) +
+                  " m, " + numText(turns) + " turns of up to " + numText(std::round(turn_length * 1000) / 1000) +
+                  " m (planner.min_turn_radius = " + numText(o.min_turn_radius) + " m) every planner.turn_point_spacing = " +
+                  numText(o.turn_point_spacing) + " m");
+  }
+}
+
 Plan plan(const Field& field, const PlanOptions& options, bool formation) {
   options.validate();
   const auto& swaths = field.swaths();
@@ -62,12 +92,22 @@ Plan plan(const Field& field, const PlanOptions& options, bool formation) {
   p.order = options.order == PlanOptions::Order::Adjacent ? adjacentOrder(nPasses) : skipOrder(nPasses, options.skip);
   const TurnOptions turnOptions = options.turnOptions();
   const double h = field.spec().headland_depth;
+  checkPlanSize(field, options, formation, p.order);
 
   std::vector<std::string> ids = formation ? std::vector<std::string>{"rt1", "rt2"} : std::vector<std::string>{"rt1"};
   double worstShortfall = -std::numeric_limits<double>::infinity();
   std::string worstText;
   double worstSide = 0.0;
   std::string worstSideText;
+  // The field's extent across the rows: a turn that leaves it on both sides is wider than the field.
+  const Eigen::Vector2d axis = field.rowAxis();
+  const Eigen::Vector2d across(-axis.y(), axis.x());
+  double vmin = std::numeric_limits<double>::infinity(), vmax = -vmin;
+  for (const auto& q : field.boundary()) {
+    vmin = std::min(vmin, q.dot(across));
+    vmax = std::max(vmax, q.dot(across));
+  }
+  std::string bothSidesText;
   for (std::size_t r = 0; r < ids.size(); ++r) {
     TractorRoute route;
     route.tractor_id = ids[r];
@@ -108,11 +148,15 @@ Plan plan(const Field& field, const PlanOptions& options, bool formation) {
         ts.reverse_length = t.reverse_length;
         double overshoot = -std::numeric_limits<double>::infinity();
         double side = 0.0;
+        double low = -std::numeric_limits<double>::infinity(), high = low;  // beyond each side, m
         for (const auto& pt : t.points) {
           ts.max_curvature = std::max(ts.max_curvature, std::abs(pt.curvature));
           const Field::Overshoot o = field.overshoot({pt.x, pt.y});
           overshoot = std::max(overshoot, o.along_rows + options.boundary_margin);
           side = std::max(side, o.across_rows + options.boundary_margin);
+          const double v = Eigen::Vector2d(pt.x, pt.y).dot(across);
+          low = std::max(low, vmin - v + options.boundary_margin);
+          high = std::max(high, v - vmax + options.boundary_margin);
         }
         ts.required_headland_depth = h + overshoot;
         ts.side_overshoot = side;
@@ -127,6 +171,11 @@ Plan plan(const Field& field, const PlanOptions& options, bool formation) {
           worstSide = side;
           worstSideText = what + " reaches " + numText(std::round(side * 1000) / 1000) +
                           " m beyond the side of the field";
+        }
+        if (low > 1e-9 && high > 1e-9 && bothSidesText.empty()) {
+          bothSidesText = what + " leaves the field on both sides (" + numText(std::round(low * 1000) / 1000) + " and " +
+                          numText(std::round(high * 1000) / 1000) + " m beyond them; the field is " +
+                          numText(std::round((vmax - vmin) * 1000) / 1000) + " m across the rows)";
         }
         p.turns.push_back(ts);
         route.segments.push_back(std::move(turn));
@@ -149,6 +198,12 @@ Plan plan(const Field& field, const PlanOptions& options, bool formation) {
               "is too shallow: " + worstText +
                   (options.boundary_margin > 0 ? " (with planner.boundary_margin = " + numText(options.boundary_margin) + ")"
                                                : ""));
+  }
+  // max_side_overshoot lets an edge swath's turn back up beyond its own side; a turn beyond both
+  // sides does not fit the field at all.
+  if (options.require_turns_inside && !bothSidesText.empty()) {
+    failInput("planner.require_turns_inside", "true",
+              "no turn fits inside the field: " + bothSidesText + "; widen the field or set it false");
   }
   if (options.require_turns_inside && worstSide > options.max_side_overshoot + 1e-9) {
     failInput("planner.max_side_overshoot", numText(options.max_side_overshoot), "is exceeded: " + worstSideText);
@@ -181,16 +236,20 @@ std::vector<TrajectoryPoint> passPoints(const Eigen::Vector2d& from, const Eigen
   return pts;
 }
 
-void PlanOptions::validate() const {
-  if (order == Order::Skip && (skip < 0 || skip > 50)) failInput("planner.skip", std::to_string(skip), "must be in [0, 50]");
-  requirePositive("planner.min_turn_radius", min_turn_radius);
-  requirePositive("planner.work_speed_kmh", work_speed_kmh);
-  requirePositive("planner.turn_speed_kmh", turn_speed_kmh);
-  requireNonNegative("planner.longitudinal_spacing", longitudinal_spacing);
-  requirePositive("planner.pass_point_spacing", pass_point_spacing);
-  requirePositive("planner.turn_point_spacing", turn_point_spacing);
-  requireNonNegative("planner.boundary_margin", boundary_margin);
-  requireNonNegative("planner.max_side_overshoot", max_side_overshoot);
+void PlanOptions::validate(const std::string& name) const {
+  const std::string p = name + ".";
+  requireIntInRange(p + "skip", skip, 0, kMaxSkip);
+  requireInRange(p + "min_turn_radius", min_turn_radius, kMinTurnRadius, kMaxTurnRadius);
+  requireInRange(p + "work_speed_kmh", work_speed_kmh, kMinSpeedKmh, kMaxSpeedKmh);
+  requireInRange(p + "turn_speed_kmh", turn_speed_kmh, kMinSpeedKmh, kMaxSpeedKmh);
+  requireInRange(p + "lead_in", lead_in, 0.0, kMaxTurnLeg);
+  requireInRange(p + "settle", settle, 0.0, kMaxTurnLeg);
+  requireInRange(p + "back_up", back_up, 0.0, kMaxTurnLeg);
+  requireInRange(p + "longitudinal_spacing", longitudinal_spacing, 0.0, kMaxLongitudinalSpacing);
+  requireInRange(p + "pass_point_spacing", pass_point_spacing, kMinPassPointSpacing, kMaxPassPointSpacing);
+  requireInRange(p + "turn_point_spacing", turn_point_spacing, kMinTurnPointSpacing, kMaxTurnPointSpacing);
+  requireInRange(p + "boundary_margin", boundary_margin, 0.0, kMaxBoundaryMargin);
+  requireInRange(p + "max_side_overshoot", max_side_overshoot, 0.0, kMaxSideOvershootLimit);
   turnOptions().validate();
 }
 
@@ -249,7 +308,7 @@ PlanOptions PlanOptions::fromYaml(const YamlReader& r) {
   o.boundary_margin = r.getDouble("boundary_margin", o.boundary_margin);
   o.max_side_overshoot = r.getDouble("max_side_overshoot", o.max_side_overshoot);
   o.require_turns_inside = r.getBool("require_turns_inside", o.require_turns_inside);
-  o.validate();
+  o.validate(r.path().empty() ? "planner" : r.path());
   return o;
 }
 

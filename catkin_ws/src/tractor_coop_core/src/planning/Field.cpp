@@ -245,22 +245,22 @@ FieldSpec fieldSpecFromYaml(const YamlReader& field) {
   if (type == "rectangle") {
     field.rejectUnknownKeys({"type", "row_length", "swaths", "width", "swath_width", "headland_depth"});
     spec.shape = FieldSpec::Shape::Rectangle;
-    spec.row_length = field.getDouble("row_length");
+    spec.row_length = field.getDoubleIn("row_length", FieldSpec::kMinRowLength, FieldSpec::kMaxRowLength);
     const bool hasCount = field.has("swaths"), hasWidth = field.has("width");
     if (hasCount == hasWidth) {
       failInput(field.name("swaths"), hasCount ? "<given with width>" : "<missing>",
                 "give exactly one of swaths (a count) and width (m)");
     }
     if (hasCount) {
-      spec.swath_count = field.getInt("swaths");
+      spec.swath_count = field.getIntIn("swaths", 1, FieldSpec::kMaxSwaths);
       spec.width = 0.0;
     } else {
-      spec.width = requirePositive(field.name("width"), field.getDouble("width"));
+      spec.width = field.getDoubleIn("width", FieldSpec::kMinSwathWidth, FieldSpec::kMaxWidth);
     }
   } else if (type == "polygon") {
     field.rejectUnknownKeys({"type", "vertices", "row_direction", "swath_width", "headland_depth"});
     spec.shape = FieldSpec::Shape::Polygon;
-    spec.row_direction = field.getDouble("row_direction", 0.0);
+    spec.row_direction = field.getDoubleIn("row_direction", -2.0 * M_PI, 2.0 * M_PI, 0.0);
     if (!field.has("vertices") || !field.node()["vertices"].IsSequence()) {
       failInput(field.name("vertices"), "<missing or not a list>", "must be a list of {x, y}");
     }
@@ -270,14 +270,15 @@ FieldSpec fieldSpecFromYaml(const YamlReader& field) {
       if (!list[i].IsMap()) failInput(name, "<not a map>", "must be {x: <m>, y: <m>}");
       const YamlReader v(list[i], name);
       v.rejectUnknownKeys({"x", "y"});
-      spec.vertices.emplace_back(v.getDouble("x"), v.getDouble("y"));
+      spec.vertices.emplace_back(v.getDoubleIn("x", -FieldSpec::kMaxCoordinate, FieldSpec::kMaxCoordinate),
+                                 v.getDoubleIn("y", -FieldSpec::kMaxCoordinate, FieldSpec::kMaxCoordinate));
     }
   } else {
     failInput(field.name("type"), type, "must be rectangle or polygon");
   }
   // Required (no silent default): the implement width and the headland decide every pass and turn.
-  spec.swath_width = field.getDouble("swath_width");
-  spec.headland_depth = field.getDouble("headland_depth");
+  spec.swath_width = field.getDoubleIn("swath_width", FieldSpec::kMinSwathWidth, FieldSpec::kMaxSwathWidth);
+  spec.headland_depth = field.getDoubleIn("headland_depth", 0.0, FieldSpec::kMaxHeadlandDepth);
   return spec;
 }
 

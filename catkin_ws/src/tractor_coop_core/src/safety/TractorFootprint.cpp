@@ -27,9 +27,11 @@ void TractorFootprint::validate(const std::string& name) const {
 
 TractorFootprint TractorFootprint::fromYaml(const YamlReader& r) {
   TractorFootprint fp;
-  fp.l_width = r.getDouble("l_width");
-  fp.l_front = r.getDouble("l_front");
-  fp.l_rear = r.getDouble("l_rear");
+  // A zone around one tractor: wider than a tractor with duals, shorter than a tractor with a
+  // trailed implement (docs/simulator.md, "Parameter ranges").
+  fp.l_width = r.getDoubleIn("l_width", 0.5, 10.0);
+  fp.l_front = r.getDoubleIn("l_front", 0.0, 20.0);
+  fp.l_rear = r.getDoubleIn("l_rear", 0.0, 20.0);
   fp.validate(r.path());
   return fp;
 }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <utility>
+#include <vector>
 
 #include "tractor_coop_core/common/Validate.hpp"
 
@@ -40,22 +42,23 @@ std::string toString(ScenarioOptions::Mode mode) {
 }
 
 void SimOptions::validate(const std::string& name) const {
-  requireInRange(name + ".dt", dt, 1e-4, 0.1);
-  requirePositive(name + ".nav_period", nav_period);
+  requireIntInRange(name + ".seed", static_cast<long long>(seed), 0, static_cast<long long>(kMaxSeed));
+  requireInRange(name + ".dt", dt, kMinDt, kMaxDt);
+  requireInRange(name + ".nav_period", nav_period, kMinDt, kMaxPeriod);
   if (!isMultiple(nav_period, dt))
     failInput(name + ".nav_period", formatValue(nav_period),
               "must be a whole multiple of " + name + ".dt = " + formatValue(dt));
-  requirePositive(name + ".coop_period", coop_period);
+  requireInRange(name + ".coop_period", coop_period, kMinDt, kMaxPeriod);
   if (!isMultiple(coop_period, nav_period))
     failInput(name + ".coop_period", formatValue(coop_period),
               "must be a whole multiple of " + name + ".nav_period = " + formatValue(nav_period));
-  requirePositive(name + ".time_limit", time_limit);
-  requirePositive(name + ".record_period", record_period);
+  requireInRange(name + ".time_limit", time_limit, kMinTimeLimit, kMaxTimeLimit);
+  requireInRange(name + ".record_period", record_period, kMinDt, kMaxRecordPeriod);
   if (!isMultiple(record_period, dt))
     failInput(name + ".record_period", formatValue(record_period),
               "must be a whole multiple of " + name + ".dt = " + formatValue(dt));
-  requireNonNegative(name + ".moving_speed", moving_speed);
-  if (park_out >= 0.0) requireInRange(name + ".park_out", park_out, 0.0, 50.0);
+  requireInRange(name + ".moving_speed", moving_speed, kMinMovingSpeed, kMaxMovingSpeed);
+  if (!(park_out < 0.0)) requireInRange(name + ".park_out", park_out, 0.0, kMaxParkOut);
 }
 
 std::string resolveConfigPath(const std::string& param, const std::string& name, const std::string& base_dir,
@@ -73,19 +76,92 @@ std::string resolveConfigPath(const std::string& param, const std::string& name,
 }
 
 TractorConfig loadTractorConfig(const std::string& param, const std::string& id, const std::string& file) {
-  TractorConfig c;
-  c.id = id;
-  c.file = file;
-  const YamlReader doc = YamlReader::fromFile(file);
-  c.document = doc.node();
-  const std::string file_id = doc.getString("id", id);
-  if (file_id != id) failInput(param, file, "holds tractor id '" + file_id + "', expected '" + id + "'");
-  c.footprint = TractorFootprint::fromYaml(doc.child("footprint"));
-  c.vehicle = VehicleParams::fromYaml(doc);
-  c.gnss = GnssParams::fromYaml(doc);
-  c.tracker = TrackerParams::fromYaml(doc);
-  return c;
+  return readConfigFile(file, [&] {
+    TractorConfig c;
+    c.id = id;
+    c.file = file;
+    const YamlReader doc = YamlReader::fromFile(file);
+    c.document = doc.node();
+    const std::string file_id = doc.getString("id", id);
+    if (file_id != id) failInput(param, file, "holds tractor id '" + file_id + "', expected '" + id + "'");
+    c.footprint = TractorFootprint::fromYaml(doc.child("footprint"));
+    if (doc.has("body")) {
+      // Only the URDF draws the body; its size is checked here so the safety zone covers it.
+      const YamlReader body = doc.child("body");
+      const double length = body.getDoubleIn("length", 1.0, 20.0);
+      const double width = body.getDoubleIn("width", 0.5, 10.0);
+      body.getDoubleIn("height", 0.5, 10.0);
+      body.getDoubleIn("mass", 100.0, 50000.0);
+      if (c.footprint.l_width < width)
+        failInput("footprint.l_width", formatValue(c.footprint.l_width),
+                  "is narrower than the body (body.width = " + formatValue(width) + " m): the safety zone must cover it");
+      if (c.footprint.l_front + c.footprint.l_rear < length)
+        failInput("footprint.l_front + footprint.l_rear", formatValue(c.footprint.l_front + c.footprint.l_rear),
+                  "is shorter than the body (body.length = " + formatValue(length) + " m): the safety zone must cover it");
+    }
+    c.vehicle = VehicleParams::fromYaml(doc);
+    c.gnss = GnssParams::fromYaml(doc);
+    c.tracker = TrackerParams::fromYaml(doc);
+    return c;
+  });
 }
+
+namespace {
+
+// The planned speeds must be ones the route follower drives: it never exceeds the tractor's
+// vehicle.robot_max_speed_kmh (<= max_speed_kmh), so a faster plan would never be driven as planned.
+// Speeds in km/h are checked against [PlanOptions::kMinSpeedKmh, the slowest tractor's cap].
+void checkSpeeds(const std::vector<std::pair<std::string, double>>& speeds_kmh,
+                 const std::vector<const TractorConfig*>& tractors) {
+  double cap = PlanOptions::kMaxSpeedKmh;
+  std::string who;
+  for (const TractorConfig* t : tractors) {
+    // Rounded to 1e-9 km/h: the cap is stored in m/s (3.5 km/h reads back as 3.5000000000000004).
+    const double kmh = std::round(t->vehicle.robot_max_speed * 3.6 * 1e9) / 1e9;
+    if (kmh < cap) {
+      cap = kmh;
+      who = t->id;
+    }
+  }
+  const std::string note = who.empty() ? "" : "the upper bound is " + who + "'s vehicle.robot_max_speed_kmh";
+  for (const auto& [name, kmh] : speeds_kmh) requireInRange(name, kmh, PlanOptions::kMinSpeedKmh, cap, note);
+}
+
+void checkPlanSpeeds(const std::string& name, const PlanOptions& plan, const std::vector<const TractorConfig*>& tractors) {
+  checkSpeeds({{name + ".work_speed_kmh", plan.work_speed_kmh}, {name + ".turn_speed_kmh", plan.turn_speed_kmh}}, tractors);
+}
+
+// Refuses a run that could not end within sim.time_limit: each route's driving time at the planned
+// speeds, plus twice its turning time as room for cooperative waits (the shipped runs wait 0.6 to
+// 1.1 turn durations per turn), plus a minute to start and park, must fit in the limit.
+void checkTimeBudget(const std::string& plan_name, const ScenarioOptions& s, const PlanOptions& options, bool formation) {
+  const Plan plan = formation ? planFormation(s.field, options) : planSingle(s.field, options);
+  for (std::size_t r = 0; r < plan.routes.size(); ++r) {
+    double work = 0.0, turn = 0.0;
+    std::size_t poses = 0;
+    for (const auto& seg : plan.routes[r].segments) {
+      (seg.kind == Segment::Kind::Pass ? work : turn) += seg.length();
+      poses += seg.points.size();
+    }
+    if (r == 1) work += options.longitudinal_spacing;
+    const double driving = work / options.workSpeed() + turn / options.turnSpeed();
+    const double needed = driving + 2.0 * turn / options.turnSpeed() + 60.0;
+    if (needed > s.sim.time_limit) {
+      failInput("sim.time_limit", formatValue(s.sim.time_limit),
+                "is below the time the " + std::string(formation ? "formation" : "single-tractor") + " plan (" +
+                    plan_name + ") needs: " + plan.routes[r].tractor_id + "'s route of " + std::to_string(poses) +
+                    " poses drives " + formatValue(std::round(work)) + " m at " + plan_name + ".work_speed_kmh = " +
+                    formatValue(options.work_speed_kmh) + " and turns " + formatValue(std::round(turn)) + " m at " +
+                    plan_name + ".turn_speed_kmh = " + formatValue(options.turn_speed_kmh) + ": " +
+                    formatValue(std::round(driving)) + " s, with room for waits " + formatValue(std::round(needed)) +
+                    " s (field.row_length = " + formatValue(s.field.spec().row_length) + " m, " +
+                    std::to_string(s.field.swaths().size()) + " swaths: field.swaths, field.swath_width = " +
+                    formatValue(s.field.spec().swath_width) + " m)");
+    }
+  }
+}
+
+}  // namespace
 
 void ScenarioOptions::validate() const {
   if (name.empty()) failInput("name", "\"\"", "must not be empty");
@@ -99,19 +175,42 @@ void ScenarioOptions::validate() const {
     cooperation.validate("cooperation");
   }
   sim.validate("sim");
-  plan.validate();
-  const double r_vehicle = std::max(rt1.vehicle.min_turn_radius, mode == Mode::Formation ? rt2.vehicle.min_turn_radius : 0.0);
-  if (plan.min_turn_radius < r_vehicle)
-    failInput("plan.min_turn_radius", formatValue(plan.min_turn_radius),
-              "is below the tractors' minimum turning radius " + formatValue(r_vehicle) + " m");
+  plan.validate("planner");
+  const bool rt2_tighter = mode == Mode::Formation && rt2.vehicle.min_turn_radius > rt1.vehicle.min_turn_radius;
+  const TractorConfig& wider = rt2_tighter ? rt2 : rt1;
+  if (plan.min_turn_radius < wider.vehicle.min_turn_radius)
+    failInput("planner.min_turn_radius", formatValue(plan.min_turn_radius),
+              "is below " + wider.id + "'s minimum turning radius (vehicle.min_turn_radius = " +
+                  formatValue(wider.vehicle.min_turn_radius) + " m in " + wider.file + ")");
+  const bool formation_mode = mode == Mode::Formation;
+  std::vector<const TractorConfig*> tractors{&rt1};
+  if (formation_mode) tractors.push_back(&rt2);
+  checkPlanSpeeds("planner", plan, tractors);
+  if (formation_mode) {
+    // Rounded alike: v_set and v_max are stored in m/s.
+    const auto kmh = [](double ms) { return std::round(ms * 3.6 * 1e9) / 1e9; };
+    checkSpeeds({{"formation.v_set_kmh", kmh(formation.v_set)}, {"formation.v_max_kmh", kmh(formation.v_max)}}, tractors);
+  }
+  if (formation_mode && sim.baseline) {
+    baseline_plan.validate("baseline_planner");
+    checkPlanSpeeds("baseline_planner", baseline_plan, {&rt1});
+  }
+}
+
+void ScenarioOptions::checkPlansFit() const {
+  const bool formation_mode = mode == Mode::Formation;
+  checkTimeBudget("planner", *this, plan, formation_mode);
+  if (formation_mode && sim.baseline) checkTimeBudget("baseline_planner", *this, baseline_plan, false);
 }
 
 ScenarioOptions ScenarioOptions::fromFile(const std::string& file, const std::string& config_dir) {
-  const YamlReader r = YamlReader::fromFile(file);
-  const std::string base = dirName(file);
-  ScenarioOptions s = fromYaml(r, base, config_dir.empty() ? base + "/.." : config_dir);
-  s.file = file;
-  return s;
+  return readConfigFile(file, [&] {
+    const YamlReader r = YamlReader::fromFile(file);
+    const std::string base = dirName(file);
+    ScenarioOptions s = fromYaml(r, base, config_dir.empty() ? base + "/.." : config_dir);
+    s.file = file;
+    return s;
+  });
 }
 
 ScenarioOptions ScenarioOptions::fromYaml(const YamlReader& r, const std::string& base_dir,
@@ -133,7 +232,7 @@ ScenarioOptions ScenarioOptions::fromYaml(const YamlReader& r, const std::string
   if (!r.has("field")) failInput(r.name("field"), "<missing>", "is required (a file name or a field map)");
   if (r.node()["field"].IsScalar()) {
     const std::string path = resolveConfigPath(r.name("field"), r.getString("field"), base_dir, config_dir);
-    s.field = Field::fromYaml(YamlReader::fromFile(path).child("field"));
+    s.field = readConfigFile(path, [&] { return Field::fromYaml(YamlReader::fromFile(path).child("field")); });
   } else {
     s.field = Field::fromYaml(r.child("field"));
   }
@@ -163,9 +262,7 @@ ScenarioOptions ScenarioOptions::fromYaml(const YamlReader& r, const std::string
 
   const YamlReader sim = optionalChild(r, "sim");
   sim.rejectUnknownKeys({"seed", "dt", "nav_period", "coop_period", "time_limit", "record_period", "moving_speed", "baseline", "park_out"});
-  const int seed = sim.getInt("seed", 1);
-  if (seed < 0) failInput(sim.name("seed"), std::to_string(seed), "must be >= 0");
-  s.sim.seed = static_cast<std::uint64_t>(seed);
+  s.sim.seed = static_cast<std::uint64_t>(sim.getIntIn("seed", 0, static_cast<int>(SimOptions::kMaxSeed), 1));
   s.sim.dt = sim.getDouble("dt", s.sim.dt);
   s.sim.nav_period = sim.getDouble("nav_period", s.sim.nav_period);
   s.sim.coop_period = sim.getDouble("coop_period", s.sim.coop_period);
@@ -176,6 +273,7 @@ ScenarioOptions ScenarioOptions::fromYaml(const YamlReader& r, const std::string
   s.sim.park_out = sim.getDouble("park_out", s.sim.park_out);
   s.sim.validate(sim.path());
   s.validate();
+  s.checkPlansFit();
   return s;
 }
 

@@ -32,16 +32,17 @@ GnssParams GnssParams::fromYaml(const YamlReader& tractor) {
   if (off.size() != 3) {
     failInput(r.name("antenna_offset"), "<" + std::to_string(off.size()) + " numbers>", "must be [x, y, z] in m");
   }
+  // Within the body of a tractor (docs/simulator.md, "Parameter ranges").
+  for (std::size_t i = 0; i < 3; ++i) requireInRange(r.name("antenna_offset") + "[" + std::to_string(i) + "]", off[i], -10.0, 10.0);
   g.antenna_offset = {off[0], off[1], off[2]};
-  g.rtk_noise_std = requireNonNegative(r.name("rtk_noise_std"), r.getDouble("rtk_noise_std"));
-  g.rtk_noise_correlation_time =
-      requireNonNegative(r.name("rtk_noise_correlation_time"), r.getDouble("rtk_noise_correlation_time", 0.0));
-  g.float_noise_std = requireNonNegative(r.name("float_noise_std"), r.getDouble("float_noise_std"));
-  g.heading_noise_std =
-      requireNonNegative(r.name("heading_noise_std_deg"), r.getDouble("heading_noise_std_deg")) * kDegToRad;
-  g.heading_bias = requireInRange(r.name("heading_bias_deg"), r.getDouble("heading_bias_deg", 0.0), -180.0, 180.0) *
-                   kDegToRad;
-  g.period = requirePositive(r.name("period"), r.getDouble("period"));
+  // RTK fixed is centimetre-level: above 0.1 m it is not a fix; float is metre-level.
+  g.rtk_noise_std = r.getDoubleIn("rtk_noise_std", 0.0, 0.1);
+  g.rtk_noise_correlation_time = r.getDoubleIn("rtk_noise_correlation_time", 0.0, 600.0, 0.0);
+  g.float_noise_std = r.getDoubleIn("float_noise_std", 0.0, 5.0);
+  g.heading_noise_std = r.getDoubleIn("heading_noise_std_deg", 0.0, 5.0) * kDegToRad;
+  // A GNSS-aided IMU heading biased by more than 2 deg is a mounting fault, not a setting.
+  g.heading_bias = r.getDoubleIn("heading_bias_deg", -2.0, 2.0, 0.0) * kDegToRad;
+  g.period = r.getDoubleIn("period", 0.02, 0.5);
   g.validate(r.path());
   return g;
 }

@@ -40,7 +40,8 @@ void VehicleParams::validate(const std::string& name) const {
   const double plant_radius = 1.0 / maxPlantCurvature();
   if (plant_radius > min_turn_radius) {
     failInput(p + "min_turn_radius", formatValue(min_turn_radius),
-              "is tighter than the steering allows (wheelbase / (steer_gain * tan(max_steer_angle)) = " +
+              "is tighter than the steering allows (" + p + "wheelbase / (" + p + "steer_gain * tan(" + p +
+                  "max_steer_angle_deg)) = " +
                   formatValue(plant_radius) + " m)");
   }
 }
@@ -55,28 +56,27 @@ VehicleParams VehicleParams::fromYaml(const YamlReader& tractor) {
   r.rejectUnknownKeys({"wheelbase", "min_turn_radius", "max_steer_angle_deg", "max_steer_rate_deg", "steer_gain",
                        "speed_time_constant", "dead_time", "max_speed_kmh", "max_accel", "max_decel",
                        "work_speed_kmh", "robot_max_speed_kmh"});
-  // Range checks on the raw keys so a message names the key and the value as written in the file.
-  auto positive = [&r](const char* key) { return requirePositive(r.name(key), r.getDouble(key)); };
-  v.wheelbase = positive("wheelbase");
-  v.min_turn_radius = positive("min_turn_radius");
-  v.max_steer_angle =
-      requireInRange(r.name("max_steer_angle_deg"), r.getDouble("max_steer_angle_deg"), 0.1, 65.0) * kDegToRad;
-  v.max_steer_rate = positive("max_steer_rate_deg") * kDegToRad;
-  v.steer_gain = requireInRange(r.name("steer_gain"), r.getDouble("steer_gain", 1.0), 0.1, 1.5);
-  v.speed_time_constant = positive("speed_time_constant");
-  v.dead_time = requireNonNegative(r.name("dead_time"), r.getDouble("dead_time"));
-  const double max_kmh = positive("max_speed_kmh");
-  v.max_accel = positive("max_accel");
-  v.max_decel = positive("max_decel");
-  const double work_kmh = positive("work_speed_kmh");
-  const double robot_kmh = positive("robot_max_speed_kmh");
+  // Range checks on the raw keys so a message names the key and the value as written in the file;
+  // the bounds span farm tractors from compact to the largest (docs/simulator.md, "Parameter ranges").
+  v.wheelbase = r.getDoubleIn("wheelbase", 0.5, 10.0);
+  v.min_turn_radius = r.getDoubleIn("min_turn_radius", 1.0, 50.0);
+  v.max_steer_angle = r.getDoubleIn("max_steer_angle_deg", 0.1, 65.0) * kDegToRad;
+  v.max_steer_rate = r.getDoubleIn("max_steer_rate_deg", 1.0, 180.0) * kDegToRad;
+  v.steer_gain = r.getDoubleIn("steer_gain", 0.1, 1.5, 1.0);
+  v.speed_time_constant = r.getDoubleIn("speed_time_constant", 0.05, 10.0);
+  v.dead_time = r.getDoubleIn("dead_time", 0.0, 5.0);
+  const double max_kmh = r.getDoubleIn("max_speed_kmh", 1.0, 60.0);
+  v.max_accel = r.getDoubleIn("max_accel", 0.05, 5.0);
+  v.max_decel = r.getDoubleIn("max_decel", 0.05, 10.0);
+  const double work_kmh = r.getDoubleIn("work_speed_kmh", 0.5, 40.0);
+  const double robot_kmh = r.getDoubleIn("robot_max_speed_kmh", 0.5, 60.0);
   if (robot_kmh > max_kmh) {
     failInput(r.name("robot_max_speed_kmh"), formatValue(robot_kmh),
-              "must not exceed max_speed_kmh = " + formatValue(max_kmh));
+              "must not exceed " + r.name("max_speed_kmh") + " = " + formatValue(max_kmh));
   }
   if (work_kmh > robot_kmh) {
     failInput(r.name("work_speed_kmh"), formatValue(work_kmh),
-              "must not exceed robot_max_speed_kmh = " + formatValue(robot_kmh));
+              "must not exceed " + r.name("robot_max_speed_kmh") + " = " + formatValue(robot_kmh));
   }
   v.max_speed = max_kmh * kKmhToMs;
   v.work_speed = work_kmh * kKmhToMs;

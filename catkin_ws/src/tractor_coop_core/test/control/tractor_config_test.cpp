@@ -60,11 +60,11 @@ TEST(VehicleConfig, ErrorsNameTheKeyAndValue) {
     return YamlReader(doc, "tractors.rt1");
   };
   EXPECT_EQ(errorOf([&] { VehicleParams::fromYaml(with("wheelbase", "-2")); }),
-            "tractors.rt1.vehicle.wheelbase = -2: must be > 0");
+            "tractors.rt1.vehicle.wheelbase = -2: must be in [0.5, 10]");
   EXPECT_EQ(errorOf([&] { VehicleParams::fromYaml(with("wheel_base", "2")); }),
             "tractors.rt1.vehicle.wheel_base = <unknown key>: is not a known parameter (typo?)");
   EXPECT_EQ(errorOf([&] { VehicleParams::fromYaml(with("robot_max_speed_kmh", "16.5")); }),
-            "tractors.rt1.vehicle.robot_max_speed_kmh = 16.5: must not exceed max_speed_kmh = 15");
+            "tractors.rt1.vehicle.robot_max_speed_kmh = 16.5: must not exceed tractors.rt1.vehicle.max_speed_kmh = 15");
   // A 4 m plan radius needs about 27 deg of lock with this wheelbase: 20 deg cannot reach it.
   const std::string e = errorOf([&] { VehicleParams::fromYaml(with("max_steer_angle_deg", "20")); });
   EXPECT_EQ(e.rfind("tractors.rt1.vehicle.min_turn_radius = 4: is tighter than the steering allows", 0), 0u) << e;
@@ -79,5 +79,5 @@ TEST(VehicleConfig, ErrorsNameTheKeyAndValue) {
             "gnss.antenna_offset = <2 numbers>: must be [x, y, z] in m");
   doc = YAML::Clone(base);
   doc["tracker"]["bandwidth"] = 0;
-  EXPECT_EQ(errorOf([&] { TrackerParams::fromYaml(YamlReader(doc, "")); }), "tracker.bandwidth = 0: must be > 0");
+  EXPECT_EQ(errorOf([&] { TrackerParams::fromYaml(YamlReader(doc, "")); }), "tracker.bandwidth = 0: must be in [0.05, 5]");
 }

@@ -45,14 +45,14 @@ TEST(Eq17, SpacingBelowTheMinimumIsRejectedWithTheNumbers) {
   FormationOptions o;
   o.set_spacing = 7.5;
   EXPECT_EQ(errorOf([&] { o.validate(); }),
-            "formation.set_spacing = 7.5: is below the Eq. 17 minimum 8 m (RT1.l_rear 2.7 + RT2.l_front 3.3 + "
+            "formation.set_spacing = 7.5: is below the Eq. 17 minimum 8 m (rt1's footprint.l_rear 2.7 + rt2's footprint.l_front 3.3 + "
             "0.5 * 1 m/s * 2.5 s = 7.25 m, rounded up)");
   o.set_spacing = 8.0;
   EXPECT_NO_THROW(o.validate());
   o.round_up_to_metre = false;
   o.set_spacing = 7.2;
   EXPECT_EQ(errorOf([&] { o.validate(); }),
-            "formation.set_spacing = 7.2: is below the Eq. 17 minimum 7.25 m (RT1.l_rear 2.7 + RT2.l_front 3.3 + "
+            "formation.set_spacing = 7.2: is below the Eq. 17 minimum 7.25 m (rt1's footprint.l_rear 2.7 + rt2's footprint.l_front 3.3 + "
             "0.5 * 1 m/s * 2.5 s = 7.25 m)");
 }
 
@@ -76,7 +76,7 @@ TEST(FormationOptions, FromYamlUsesFootprintsAndDefaultsToEq17) {
   EXPECT_EQ(errorOf([&] {
               FormationOptions::fromYaml(YamlReader(YAML::Load("{set_spacing: 6}"), "coop.formation"), rt1, rt2);
             }),
-            "coop.formation.set_spacing = 6: is below the Eq. 17 minimum 8 m (RT1.l_rear 2.7 + RT2.l_front 3.3 + "
+            "coop.formation.set_spacing = 6: is below the Eq. 17 minimum 8 m (rt1's footprint.l_rear 2.7 + rt2's footprint.l_front 3.3 + "
             "0.5 * 1 m/s * 2.5 s = 7.25 m, rounded up)");
   EXPECT_EQ(errorOf([&] {
               FormationOptions::fromYaml(YamlReader(YAML::Load("{v_set_kmh: 4, v_max_kmh: 3.5}"), "f"), rt1, rt2);

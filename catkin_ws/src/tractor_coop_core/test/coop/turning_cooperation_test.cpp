@@ -527,8 +527,8 @@ TEST(CooperationOptions, FromYaml) {
     return std::string("<no error>");
   };
   EXPECT_EQ(errorOf("{safety_model: triangle}"), "coop.safety_model = triangle: must be \"circle\" or \"rectangle\"");
-  EXPECT_EQ(errorOf("{zone_limit_rectangle: -0.5}"), "coop.zone_limit_rectangle = -0.5: must be >= 0");
-  EXPECT_EQ(errorOf("{deadlock: {timeout: 0}}"), "coop.deadlock.timeout = 0: must be > 0");
+  EXPECT_EQ(errorOf("{zone_limit_rectangle: -0.5}"), "coop.zone_limit_rectangle = -0.5: must be in [0, 5]");
+  EXPECT_EQ(errorOf("{deadlock: {timeout: 0}}"), "coop.deadlock.timeout = 0: must be in [10, 3600]");
   EXPECT_EQ(errorOf("{zone_limit: 1}"), "coop.zone_limit = <unknown key>: is not a known parameter (typo?)");
 }
 

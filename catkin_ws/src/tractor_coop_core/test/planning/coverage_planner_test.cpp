@@ -311,7 +311,7 @@ TEST(CoveragePlanner, OptionErrorsNameTheParameter) {
   EXPECT_EQ(errorOf([] { PlanOptions::fromYaml(YamlReader(YAML::Load("{order: spiral}"), "planner")); }),
             "planner.order = spiral: must be adjacent or skip");
   EXPECT_EQ(errorOf([] { PlanOptions::fromYaml(YamlReader(YAML::Load("{turn_speed_kmh: 0}"), "planner")); }),
-            "planner.turn_speed_kmh = 0: must be > 0");
+            "planner.turn_speed_kmh = 0: must be in [0.5, 40]");
   EXPECT_EQ(errorOf([] { PlanOptions::fromYaml(YamlReader(YAML::Load("{skipp: 1}"), "planner")); }),
             "planner.skipp = <unknown key>: is not a known parameter (typo?)");
 }

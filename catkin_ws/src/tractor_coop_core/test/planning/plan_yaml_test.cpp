@@ -143,6 +143,6 @@ TEST(PlanYaml, CorruptPlansNameTheBadEntry) {
   doc["field"]["swath_width"] = -1;
   YAML::Emitter e3;
   e3 << doc;
-  EXPECT_EQ(errorOf([&] { planFromYaml(e3.c_str()); }), "field.swath_width = -1: must be > 0");
+  EXPECT_EQ(errorOf([&] { planFromYaml(e3.c_str()); }), "field.swath_width = -1: must be in [1, 50]");
   EXPECT_NE(errorOf([&] { planFromYaml("routes: [unclosed"); }).find("plan = <text>: is not valid YAML"), std::string::npos);
 }

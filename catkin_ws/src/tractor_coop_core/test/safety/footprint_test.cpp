@@ -38,7 +38,7 @@ TEST(TractorFootprint, FromYamlReadsAndNamesFullPath) {
   EXPECT_DOUBLE_EQ(fp.l_front, 3.0);
   EXPECT_DOUBLE_EQ(fp.l_rear, 2.7);
   EXPECT_EQ(errorOf([&] { TractorFootprint::fromYaml(root.child("rt2").child("footprint")); }),
-            "tractors.rt2.footprint.l_width = -2.3: must be > 0");
+            "tractors.rt2.footprint.l_width = -2.3: must be in [0.5, 10]");
   EXPECT_EQ(errorOf([&] { TractorFootprint::fromYaml(root.child("rt3").child("footprint")); }),
             "tractors.rt3.footprint.l_rear = <missing>: is required");
 }

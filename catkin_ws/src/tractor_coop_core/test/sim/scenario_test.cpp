@@ -36,7 +36,8 @@ const char* kGood =
     "name: t\nfield: fields/paper.yaml\ntractors: {rt1: tractors/rt1.yaml, rt2: tractors/rt2.yaml}\n";
 
 TEST(Scenario, EveryShippedScenarioLoads) {
-  for (const char* name : {"adjacent_circle", "adjacent_rectangle", "skip1", "skip2", "spacing34", "field500", "single"}) {
+  for (const char* name : {"adjacent_circle", "adjacent_rectangle", "skip1", "skip2", "spacing34", "field500", "single",
+                           "test_short_pair", "test_short_single"}) {
     SCOPED_TRACE(name);
     const ScenarioOptions s = ScenarioOptions::fromFile(kScenarios + "/" + name + ".yaml");
     EXPECT_EQ(s.name, name);

@@ -15,8 +15,11 @@ class YamlReader {
   /// `path` is the dotted name of `node` itself ("" for the document root).
   YamlReader(YAML::Node node, std::string path);
 
-  /// Loads a file; a missing or unparsable file is an InvalidInput naming it.
+  /// Loads a file; a missing, unparsable or empty file, a root that is not a map, a key given
+  /// twice in one map or a key that is a list or map is an InvalidInput naming the file.
   static YamlReader fromFile(const std::string& file);
+  /// The same checks on YAML text; `what` names it in messages.
+  static YamlReader fromText(const std::string& text, const std::string& what);
 
   const std::string& path() const { return path_; }
   const YAML::Node& node() const { return node_; }
@@ -29,6 +32,12 @@ class YamlReader {
   double getDouble(const std::string& key, double fallback) const;
   int getInt(const std::string& key) const;
   int getInt(const std::string& key, int fallback) const;
+  /// Range-checked reads (requireInRange / requireIntInRange on the dotted name); a fallback is
+  /// checked as well, so a print of the checked ranges lists keys left at their default too.
+  double getDoubleIn(const std::string& key, double lo, double hi) const;
+  double getDoubleIn(const std::string& key, double lo, double hi, double fallback) const;
+  int getIntIn(const std::string& key, int lo, int hi) const;
+  int getIntIn(const std::string& key, int lo, int hi, int fallback) const;
   bool getBool(const std::string& key, bool fallback) const;
   std::string getString(const std::string& key) const;
   std::string getString(const std::string& key, const std::string& fallback) const;

@@ -25,6 +25,7 @@ struct FormationOptions {
   double t_em_stop = 2.5;             ///< s, emergency stopping time
   bool round_up_to_metre = true;      ///< as the paper: 11.21 -> 12, 7.25 -> 8
   double set_spacing = 12.0;          ///< m, d_set; must be >= minSpacing()
+  static constexpr double kMaxSetSpacing = 500.0;  ///< m, beyond it the two no longer work one field together
   // Eq. 14 gains on the error e = d_set - d (see docs/cooperation.md for the sign).
   double kp = 0.1;                    ///< 1/s ("k")
   double ki = 0.005;                  ///< 1/s^2 ("a")

@@ -43,8 +43,26 @@ struct PlanOptions {
   double max_side_overshoot = 1.0;
   bool require_turns_inside = true;    ///< false: plan anyway and report the shortfall
 
-  /// InvalidInput naming "planner.<key>" for a bad value.
-  void validate() const;
+  // The ranges validate() checks (docs/planning.md, "Parameter ranges", says why each).
+  static constexpr int kMaxSkip = 50;                    ///< passes skipped per turn
+  static constexpr double kMinTurnRadius = 1.0;          ///< m, tighter than any tractor steers
+  static constexpr double kMaxTurnRadius = 50.0;         ///< m, a headland turn wider than any headland
+  static constexpr double kMinSpeedKmh = 0.5;            ///< work and turn speed: 0.14 m/s, ~3x creep speed
+  static constexpr double kMaxSpeedKmh = 40.0;           ///< above any tractor's field speed
+  static constexpr double kMaxTurnLeg = 50.0;            ///< m, lead_in, settle, back_up
+  static constexpr double kMaxLongitudinalSpacing = 500.0;  ///< m
+  static constexpr double kMinPassPointSpacing = 0.05;   ///< m
+  static constexpr double kMaxPassPointSpacing = 5.0;    ///< m
+  static constexpr double kMinTurnPointSpacing = 0.01;   ///< m
+  static constexpr double kMaxTurnPointSpacing = 0.5;    ///< m, chord error 8 mm on a 4 m arc
+  static constexpr double kMaxBoundaryMargin = 10.0;     ///< m
+  static constexpr double kMaxSideOvershootLimit = 20.0; ///< m, max_side_overshoot
+  /// Poses one plan may hold (about 110 MB of TrajectoryPoint); a larger plan is refused before
+  /// anything is allocated, with its estimated size.
+  static constexpr double kMaxPlanPoses = 2e6;
+
+  /// InvalidInput naming "<name>.<key>" for a value outside its range.
+  void validate(const std::string& name = "planner") const;
   /// The turn geometry and speed these options describe.
   TurnOptions turnOptions() const;
   double workSpeed() const { return work_speed_kmh / 3.6; }  ///< m/s

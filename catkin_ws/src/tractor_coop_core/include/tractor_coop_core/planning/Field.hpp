@@ -23,6 +23,16 @@ struct FieldSpec {
   // Both shapes.
   double swath_width = 2.2;     ///< m, one implement width (with overlap)
   double headland_depth = 7.0;  ///< m, measured along the rows at each end of every row
+
+  // The ranges the `field` reader checks (docs/planning.md, "Parameter ranges", says why each).
+  static constexpr double kMinRowLength = 1.0;       ///< m
+  static constexpr double kMaxRowLength = 5000.0;    ///< m, longer than any field's rows
+  static constexpr int kMaxSwaths = 500;
+  static constexpr double kMaxWidth = 5000.0;        ///< m, across the rows
+  static constexpr double kMinSwathWidth = 1.0;      ///< m, the narrowest implement
+  static constexpr double kMaxSwathWidth = 50.0;     ///< m, the widest sprayer boom
+  static constexpr double kMaxHeadlandDepth = 100.0; ///< m
+  static constexpr double kMaxCoordinate = 1e5;      ///< m, |x|, |y| of a vertex in the map frame
 };
 
 /// One worked swath: its centre line from `start` to `end` (start -> end points along the row

@@ -43,6 +43,18 @@ struct SimOptions {
   /// rt1.l_rear + rt2.l_front + zone limit + hysteresis + 0.5 m. Formation mode only.
   double park_out = -1.0;
 
+  // The ranges validate() checks (docs/simulator.md, "Parameter ranges", says why each).
+  static constexpr std::uint64_t kMaxSeed = 2147483647;  ///< the YAML reader's int; --seed alike
+  static constexpr double kMinDt = 1e-3;           ///< s
+  static constexpr double kMaxDt = 0.1;            ///< s, the navigator's cycle
+  static constexpr double kMaxPeriod = 1.0;        ///< s, nav_period and coop_period
+  static constexpr double kMinTimeLimit = 1.0;     ///< s
+  static constexpr double kMaxTimeLimit = 86400.0; ///< s, a day: longer than any one field job
+  static constexpr double kMaxRecordPeriod = 60.0; ///< s
+  static constexpr double kMinMovingSpeed = 1e-3;  ///< m/s
+  static constexpr double kMaxMovingSpeed = 0.1;   ///< m/s, below the slowest planned speed (0.5 km/h)
+  static constexpr double kMaxParkOut = 50.0;      ///< m
+
   /// Throws InvalidInput naming "<name>.<field>".
   void validate(const std::string& name = "sim") const;
 };
@@ -70,8 +82,12 @@ struct ScenarioOptions {
   CooperationOptions cooperation;
   SimOptions sim;
 
-  /// Checks the parts the simulator owns and re-validates the others' options.
+  /// Checks the parts the simulator owns, re-validates the others' options and checks the planned
+  /// speeds against the speeds the tractors drive.
   void validate() const;
+  /// Plans the job (and its single-tractor baseline when one runs) and refuses it when a route's
+  /// driving time plus room for waits exceeds sim.time_limit (docs/simulator.md). fromYaml calls it.
+  void checkPlansFit() const;
 
   /// Reads a scenario file. Keys: name, description, mode (formation | single), field (a file whose
   /// root has `field:`, or an inline field map), planner {...}, baseline_planner {...}, tractors {rt1: FILE, rt2: FILE},

@@ -161,8 +161,7 @@ def hostile_values():
 
 
 def range_of(ranges, key):
-    """The checked range of a file key: the reader's name is the key itself, or the same key under
-    a tractor's name (tractor files are named relative to their own root)."""
+    """The checked range of a file key (the readers name a key by its path in its own file)."""
     return ranges.get(key)
 
 
@@ -189,6 +188,17 @@ def value_text(v):
     return str(v)
 
 
+def names_of(key):
+    """What counts as naming `key` in a message: the key itself, or for a number inside a list
+    (field.vertices[2].x, gnss.antenna_offset[1]) also the list it belongs to: a polygon refused
+    as self-intersecting or a swath count made odd is a fault of the vertex list as a whole."""
+    names = [key]
+    m = re.match(r"(.*?)\[\d+\]", key)
+    if m:
+        names.append(m.group(1))
+    return names
+
+
 def classify(case, rc, out, err):
     text = out + err
     if rc is None:
@@ -201,7 +211,7 @@ def classify(case, rc, out, err):
         first = err.strip().splitlines()[0] if err.strip() else ""
         if ": error: " in first:
             return BAD_EXCEPTION, first
-        if case.key not in first:
+        if not any(name in first for name in names_of(case.key)):
             return BAD_UNNAMED, first
         if not any(f in first for f in case.files):
             return BAD_NO_FILE, first
@@ -253,7 +263,7 @@ class Builder:
         self.config_dir = os.path.join(repo, "config")
         self.n = 0
         self.bases = {b: load(os.path.join(self.config_dir, "scenarios", b + ".yaml")) for b in BASES}
-        # Inline the field and make the tractor files absolute, so a variant can live anywhere.
+        # Tractor files absolute, so a variant can live anywhere.
         for doc in self.bases.values():
             for tid, rel in list(doc["tractors"].items()):
                 doc["tractors"][tid] = os.path.join(self.config_dir, rel)

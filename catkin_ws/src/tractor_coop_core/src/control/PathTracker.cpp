@@ -32,7 +32,8 @@ TrackerParams TrackerParams::fromYaml(const YamlReader& tractor) {
                        "steer_ready_tolerance"});
   TrackerParams t;
   // Bounds of a tracker that still follows a 2.2 m swath (docs/simulator.md, "Parameter ranges").
-  t.bandwidth = r.getDoubleIn("bandwidth", 0.05, 5.0);
+  // Above 1.5 1/m the lateral loop asks for more than the steering actuator follows and oscillates.
+  t.bandwidth = r.getDoubleIn("bandwidth", 0.05, 1.5);
   t.damping = r.getDoubleIn("damping", 0.3, 3.0);
   t.max_approach_angle = r.getDoubleIn("max_approach_angle_deg", 3.0, 85.0) * kDegToRad;
   t.curvature_preview_time = r.getDoubleIn("curvature_preview_time", 0.0, 5.0);

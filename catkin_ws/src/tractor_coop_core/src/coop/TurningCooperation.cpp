@@ -109,7 +109,7 @@ CooperationOptions CooperationOptions::fromYaml(const YamlReader& r, double set_
   o.zone_limit_rectangle = r.getDoubleIn("zone_limit_rectangle", 0.0, 5.0, o.zone_limit_rectangle);
   o.zone_limit_circle = r.getDoubleIn("zone_limit_circle", 0.0, 5.0, o.zone_limit_circle);
   o.zone_hysteresis = r.getDoubleIn("zone_hysteresis", 0.0, 2.0, o.zone_hysteresis);
-  o.prediction_horizon = r.getDoubleIn("prediction_horizon", 0.0, 30.0, o.prediction_horizon);
+  o.prediction_horizon = r.getDoubleIn("prediction_horizon", 0.0, kMaxPredictionHorizon, o.prediction_horizon);
   o.rt2_d2_limit = r.getDoubleIn("rt2_d2_limit", 0.0, 20.0, o.rt2_d2_limit);
   o.rt1_wait_limit = r.getDoubleIn("rt1_wait_limit", 1.0, FormationOptions::kMaxSetSpacing, set_spacing);
   o.release_rt1_wait_on_zone_block = r.getBool("release_rt1_wait_on_zone_block", o.release_rt1_wait_on_zone_block);

@@ -66,9 +66,9 @@ void checkPlanSize(const Field& field, const PlanOptions& o, bool formation, con
   if (poses > PlanOptions::kMaxPlanPoses) {
     failInput("plan size", numText(std::round(poses)) + " poses",
               "over the budget of " + numText(PlanOptions::kMaxPlanPoses) + " poses: " +
-                  std::to_string(field.swaths().size()) + " swaths (field.swaths / field.width, field.swath_width = " +
-                  numText(field.spec().swath_width) + " m) of up to " + numText(std::round(pass_length * 1000) / 1000) +
-                  " m (field.row_length) every planner.pass_point_spacing = " + numText(o.pass_point_spacing) +
+                  std::to_string(field.swaths().size()) + " swaths of up to " +
+                  numText(std::round(pass_length * 1000) / 1000) + " m (" + fieldKeysText(field.spec()) +
+                  ") every planner.pass_point_spacing = " + numText(o.pass_point_spacing) +
                   " m, " + numText(turns) + " turns of up to " + numText(std::round(turn_length * 1000) / 1000) +
                   " m (planner.min_turn_radius = " + numText(o.min_turn_radius) + " m) every planner.turn_point_spacing = " +
                   numText(o.turn_point_spacing) + " m");
@@ -82,7 +82,8 @@ Plan plan(const Field& field, const PlanOptions& options, bool formation) {
   const int nSwaths = static_cast<int>(swaths.size());
   if (formation && nSwaths % 2 != 0) {
     failInput("field swath count", std::to_string(nSwaths),
-              "a formation plan needs an even number of swaths (each formation pass works two)");
+              "a formation plan needs an even number of swaths (each formation pass works two; " +
+                  fieldKeysText(field.spec()) + ")");
   }
   Plan p;
   p.field = field;
@@ -193,20 +194,26 @@ Plan plan(const Field& field, const PlanOptions& options, bool formation) {
   p.required_headland_depth = 0.0;
   for (const auto& t : p.turns) p.required_headland_depth = std::max(p.required_headland_depth, t.required_headland_depth);
   for (const auto& t : p.turns) p.side_overshoot = std::max(p.side_overshoot, t.side_overshoot);
+  // What shapes the turns, so a refusal names the key that made a turn too big.
+  const std::string geometry = "; the turns: planner.min_turn_radius = " + numText(options.min_turn_radius) +
+                               " m, planner.lead_in = " + numText(options.lead_in) + " m, planner.settle = " +
+                               numText(options.settle) + " m, planner.back_up = " + numText(options.back_up) +
+                               " m; the field: " + fieldKeysText(field.spec());
   if (options.require_turns_inside && worstShortfall > 1e-9) {
     failInput("field.headland_depth", numText(h),
               "is too shallow: " + worstText +
                   (options.boundary_margin > 0 ? " (with planner.boundary_margin = " + numText(options.boundary_margin) + ")"
-                                               : ""));
+                                               : "") +
+                  geometry);
   }
   // max_side_overshoot lets an edge swath's turn back up beyond its own side; a turn beyond both
   // sides does not fit the field at all.
   if (options.require_turns_inside && !bothSidesText.empty()) {
     failInput("planner.require_turns_inside", "true",
-              "no turn fits inside the field: " + bothSidesText + "; widen the field or set it false");
+              "no turn fits inside the field: " + bothSidesText + "; widen the field or set it false" + geometry);
   }
   if (options.require_turns_inside && worstSide > options.max_side_overshoot + 1e-9) {
-    failInput("planner.max_side_overshoot", numText(options.max_side_overshoot), "is exceeded: " + worstSideText);
+    failInput("planner.max_side_overshoot", numText(options.max_side_overshoot), "is exceeded: " + worstSideText + geometry);
   }
   return p;
 }

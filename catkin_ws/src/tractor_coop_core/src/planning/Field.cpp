@@ -239,6 +239,20 @@ Field::Overshoot Field::overshoot(const Eigen::Vector2d& p) const {
   return o;
 }
 
+std::string fieldKeysText(const FieldSpec& spec) {
+  std::string shape;
+  if (spec.shape == FieldSpec::Shape::Rectangle) {
+    shape = "field.row_length = " + numText(spec.row_length) + " m, " +
+            (spec.width > 0.0 ? "field.width = " + numText(spec.width) + " m"
+                              : "field.swaths = " + std::to_string(spec.swath_count));
+  } else {
+    shape = "field.vertices (" + std::to_string(spec.vertices.size()) + "), field.row_direction = " +
+            numText(spec.row_direction) + " rad";
+  }
+  return shape + ", field.swath_width = " + numText(spec.swath_width) + " m, field.headland_depth = " +
+         numText(spec.headland_depth) + " m";
+}
+
 FieldSpec fieldSpecFromYaml(const YamlReader& field) {
   FieldSpec spec;
   const std::string type = field.getString("type");

@@ -154,11 +154,32 @@ void checkTimeBudget(const std::string& plan_name, const ScenarioOptions& s, con
                     formatValue(options.work_speed_kmh) + " and turns " + formatValue(std::round(turn)) + " m at " +
                     plan_name + ".turn_speed_kmh = " + formatValue(options.turn_speed_kmh) + ": " +
                     formatValue(std::round(driving)) + " s, with room for waits " + formatValue(std::round(needed)) +
-                    " s (field.row_length = " + formatValue(s.field.spec().row_length) + " m, " +
-                    std::to_string(s.field.swaths().size()) + " swaths: field.swaths, field.swath_width = " +
-                    formatValue(s.field.spec().swath_width) + " m)");
+                    " s (" + std::to_string(s.field.swaths().size()) + " swaths; " + fieldKeysText(s.field.spec()) +
+                    "; planner.min_turn_radius = " + formatValue(options.min_turn_radius) + " m)");
     }
   }
+}
+
+// The zone prediction (at constant intended speed) must cover the distance a tractor still drives
+// after a stop command: its dead time at full speed, then braking from the fastest planned speed at
+// vehicle.max_decel, which covers the distance of half the braking time at full speed (2.85 s for
+// the paper's tractors at 3 km/h; CooperationOptions::prediction_horizon). Shorter, the zones close
+// before the stop takes hold.
+void checkPredictionHorizon(const ScenarioOptions& s) {
+  double stop_time = 0.0;
+  std::string why;
+  const double v = std::max(s.plan.workSpeed(), s.plan.turnSpeed());
+  for (const TractorConfig* t : {&s.rt1, &s.rt2}) {
+    const double ts = t->vehicle.dead_time + v / (2.0 * t->vehicle.max_decel);
+    if (ts > stop_time) {
+      stop_time = ts;
+      why = "the lower bound is " + t->id + "'s stopping time: vehicle.dead_time " + formatValue(t->vehicle.dead_time) +
+            " s + max(planner.work_speed_kmh, planner.turn_speed_kmh) / (2 vehicle.max_decel = " +
+            formatValue(t->vehicle.max_decel) + " m/s^2)";
+    }
+  }
+  stop_time = std::ceil(stop_time * 1000.0) / 1000.0;
+  requireInRange("cooperation.prediction_horizon", s.cooperation.prediction_horizon, stop_time, CooperationOptions::kMaxPredictionHorizon, why);
 }
 
 }  // namespace
@@ -273,6 +294,7 @@ ScenarioOptions ScenarioOptions::fromYaml(const YamlReader& r, const std::string
   s.sim.park_out = sim.getDouble("park_out", s.sim.park_out);
   s.sim.validate(sim.path());
   s.validate();
+  if (s.mode == Mode::Formation) checkPredictionHorizon(s);
   s.checkPlansFit();
   return s;
 }

@@ -61,7 +61,8 @@ VehicleParams VehicleParams::fromYaml(const YamlReader& tractor) {
   v.wheelbase = r.getDoubleIn("wheelbase", 0.5, 10.0);
   v.min_turn_radius = r.getDoubleIn("min_turn_radius", 1.0, 50.0);
   v.max_steer_angle = r.getDoubleIn("max_steer_angle_deg", 0.1, 65.0) * kDegToRad;
-  v.max_steer_rate = r.getDoubleIn("max_steer_rate_deg", 1.0, 180.0) * kDegToRad;
+  // Below 10 deg/s the wheels need over 3 s from straight to lock and the 9-state turns stall.
+  v.max_steer_rate = r.getDoubleIn("max_steer_rate_deg", 10.0, 180.0) * kDegToRad;
   v.steer_gain = r.getDoubleIn("steer_gain", 0.1, 1.5, 1.0);
   v.speed_time_constant = r.getDoubleIn("speed_time_constant", 0.05, 10.0);
   v.dead_time = r.getDoubleIn("dead_time", 0.0, 5.0);

@@ -37,6 +37,8 @@ struct CooperationOptions {
   /// the gap closes rather than after: a stop takes the actuator dead time (about 1.8 s in the paper)
   /// plus braking (half of 0.83 / 0.4 s from 3 km/h at 0.4 m/s^2): 2.85 s -> 3 s. 0 = current only.
   double prediction_horizon = 3.0;
+  /// s; the scenario loader also asks for at least the tractors' stopping time.
+  static constexpr double kMaxPredictionHorizon = 30.0;
   double rt2_d2_limit = 2.0;          ///< m: step 1, RT2 stops when its distance to the pass end is below
   double rt1_wait_limit = 12.0;       ///< m: step 3, RT1 waits beyond d3 - d1 > limit (= set spacing)
   /// Step 3 would deadlock if RT2 is held by the zone rule because of the waiting RT1: then RT1 is

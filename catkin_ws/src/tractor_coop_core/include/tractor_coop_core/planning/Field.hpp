@@ -88,6 +88,10 @@ class Field {
   double unworked_width_ = 0.0;
 };
 
+/// The keys and values that shape a field, for messages that refuse a derived figure ("field.row_length
+/// = 40 m, field.swaths = 4, field.swath_width = 2.2 m, field.headland_depth = 7 m").
+std::string fieldKeysText(const FieldSpec& spec);
+
 /// Parses a FieldSpec from the `field` config map without building the field.
 FieldSpec fieldSpecFromYaml(const YamlReader& field);
 /// Writes a FieldSpec as the same `field` map fieldSpecFromYaml reads.

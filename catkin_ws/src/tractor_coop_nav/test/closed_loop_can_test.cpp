@@ -32,6 +32,7 @@ struct DriveResult {
 DriveResult drive(const std::string& bus_name) {
   const TractorConfig cfg = loadTractorConfig("rt1", "rt1", std::string(TRACTOR_COOP_REPO_DIR) + "/config/tractors/rt1.yaml");
   PlanOptions plan_opt;
+  plan_opt.require_turns_inside = false;  // as test_short_single: the 2-swath field's turn leaves both sides
   const Plan plan = planSingle(Field::rectangle(40.0, 2, 2.2, 7.0), plan_opt);
   const TractorRoute& route = plan.routes.at(0);
 

@@ -79,5 +79,5 @@ TEST(VehicleConfig, ErrorsNameTheKeyAndValue) {
             "gnss.antenna_offset = <2 numbers>: must be [x, y, z] in m");
   doc = YAML::Clone(base);
   doc["tracker"]["bandwidth"] = 0;
-  EXPECT_EQ(errorOf([&] { TrackerParams::fromYaml(YamlReader(doc, "")); }), "tracker.bandwidth = 0: must be in [0.05, 5]");
+  EXPECT_EQ(errorOf([&] { TrackerParams::fromYaml(YamlReader(doc, "")); }), "tracker.bandwidth = 0: must be in [0.05, 1.5]");
 }

@@ -240,14 +240,18 @@ TEST(CoveragePlanner, SingleTractorCoversEverySwathOnce) {
   strict.max_side_overshoot = 0.5;
   EXPECT_EQ(errorOf([&] { planSingle(kPaper, strict); }),
             "planner.max_side_overshoot = 0.5: is exceeded: the u_turn turn of rt1 from swath index 0 to 1 (w = 2.2 m) "
-            "reaches 0.7 m beyond the side of the field");
+            "reaches 0.7 m beyond the side of the field"
+            "; the turns: planner.min_turn_radius = 4 m, planner.lead_in = 2 m, planner.settle = 2 m, planner.back_up = 2 m; "
+            "the field: field.row_length = 100 m, field.swaths = 12, field.swath_width = 2.2 m, field.headland_depth = 7 m");
 }
 
 TEST(CoveragePlanner, ShallowHeadlandReportsTheDepthNeeded) {
   const Field shallow = Field::rectangle(100.0, 12, 2.2, 4.0);
   EXPECT_EQ(errorOf([&] { planFormation(shallow, PlanOptions{}); }),
             "field.headland_depth = 4: is too shallow: the u_turn turn of rt1 from swath index 1 to 3 (w = 4.4 m) "
-            "needs 6 m");
+            "needs 6 m"
+            "; the turns: planner.min_turn_radius = 4 m, planner.lead_in = 2 m, planner.settle = 2 m, planner.back_up = 2 m; "
+            "the field: field.row_length = 100 m, field.swaths = 12, field.swath_width = 2.2 m, field.headland_depth = 4 m");
   PlanOptions lenient;
   lenient.require_turns_inside = false;
   const Plan p = planFormation(shallow, lenient);
@@ -264,7 +268,8 @@ TEST(CoveragePlanner, ShallowHeadlandReportsTheDepthNeeded) {
 
 TEST(CoveragePlanner, FormationNeedsAnEvenSwathCount) {
   EXPECT_EQ(errorOf([] { planFormation(Field::rectangle(100.0, 11, 2.2, 7.0), PlanOptions{}); }),
-            "field swath count = 11: a formation plan needs an even number of swaths (each formation pass works two)");
+            "field swath count = 11: a formation plan needs an even number of swaths (each formation pass works two; "
+            "field.row_length = 100 m, field.swaths = 11, field.swath_width = 2.2 m, field.headland_depth = 7 m)");
 }
 
 TEST(CoveragePlanner, PolygonFieldTurnsStayInside) {

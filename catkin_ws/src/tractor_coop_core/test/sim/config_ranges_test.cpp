@@ -24,7 +24,8 @@ std::string write(const std::string& name, const std::string& text) {
 std::string pair(const std::string& field, const std::string& planner, const std::string& extra = "") {
   return "name: t\nfield: {type: rectangle, " + field + "}\nplanner: {" + planner +
          "}\nbaseline_planner: {require_turns_inside: false}\n"
-         "tractors: {rt1: tractors/rt1.yaml, rt2: tractors/rt2.yaml}\nformation: {set_spacing: 12.0}\n" + extra;
+         "tractors: {rt1: tractors/rt1.yaml, rt2: tractors/rt2.yaml}\nformation: {set_spacing: 12.0}\n"
+         "cooperation: {prediction_horizon: 4.0}\n" + extra;
 }
 
 const char* kField = "row_length: 40.0, swaths: 4, swath_width: 2.2, headland_depth: 7.0";
@@ -69,6 +70,14 @@ TEST(ConfigRanges, PlannedSpeedsStayWithinTheTractors) {
     if (std::string(planner) == "work_speed_kmh: 3.6") expectNames(e, "[0.5, 3.5] (the upper bound is rt1's vehicle.robot_max_speed_kmh)");
   }
   EXPECT_EQ(errorOfScenario(pair(kField, "work_speed_kmh: 3.5")), "<no error>");
+}
+
+TEST(ConfigRanges, PredictionHorizonCoversTheStoppingDistance) {
+  // 1.8 s dead time + (3.5 / 3.6 m/s) / (2 * 0.4 m/s^2) = 3.015 s.
+  const std::string e = errorOfScenario(pair(kField, "work_speed_kmh: 3.5", "").replace(
+      pair(kField, "work_speed_kmh: 3.5", "").find("prediction_horizon: 4.0"), 23, "prediction_horizon: 3.0"));
+  expectNames(e, "cooperation.prediction_horizon = 3: must be in [3.016, 30] (the lower bound is rt1's stopping time: "
+                 "vehicle.dead_time 1.8 s + max(planner.work_speed_kmh, planner.turn_speed_kmh)");
 }
 
 TEST(ConfigRanges, PlansOverTheTimeBudgetAreRefusedUpFront) {
@@ -126,7 +135,7 @@ TEST(ConfigRanges, SingleTractorOnTwoSwathsNeedsRoomForItsTurn) {
 }
 
 TEST(StrictYaml, DuplicateKeysAreErrorsAtEveryLevel) {
-  expectNames(errorOfScenario(pair(kField, "") + "name: u\n"), "name = <duplicate key>: appears twice in one map (lines 1 and 7)");
+  expectNames(errorOfScenario(pair(kField, "") + "name: u\n"), "name = <duplicate key>: appears twice in one map (lines 1 and 8)");
   expectNames(errorOfScenario(pair(kField, "work_speed_kmh: 3.0, work_speed_kmh: 2.0")),
               "planner.work_speed_kmh = <duplicate key>: appears twice");
   expectNames(errorOfScenario("name: t\nfield:\n  type: polygon\n  swath_width: 2.2\n  headland_depth: 7\n  vertices:\n"

@@ -8,6 +8,10 @@ key added to a shipped file is covered without editing this module. Ranges: prin
 itself (`tractor_coop_batch --print-ranges`: the ranges the readers checked while loading the
 base scenario), so the edges tested are the ones the code enforces.
 
+Also the strict parsing: `--skip` / `--seed` values that are negative, wrap, or carry other
+characters, and files with a key that is a list, a key given twice (top level and nested) or no
+content, each to both tools: all must be refused naming the option or key.
+
 Values per key: 0, -1, 1e-300, 1e300, NaN, inf, and each edge of the key's range times 0.99 and
 1.01 (an edge of 0: +-1 % of the range's width; integer keys: the edge +-1). Each value goes to
 tractor_coop_batch on the short base scenarios (test_short_pair, test_short_single), and to
@@ -213,12 +217,12 @@ def classify(case, rc, out, err):
             return BAD_EXCEPTION, first
         if not any(name in first for name in names_of(case.key)):
             return BAD_UNNAMED, first
-        if not any(f in first for f in case.files):
+        if case.files and not any(f in first for f in case.files):
             return BAD_NO_FILE, first
         return OK_REFUSED, first
     if rc == 0:
         if case.inside is False:
-            return BAD_ACCEPTED_OUTSIDE, "value outside the printed range completed"
+            return BAD_ACCEPTED_OUTSIDE, "a value outside its range (or a malformed file) was taken"
         if case.tool_name == "batch":
             try:
                 with open(os.path.join(case.out_dir, "metrics.json")) as f:
@@ -230,9 +234,19 @@ def classify(case, rc, out, err):
         return OK_COMPLETED, ""
     if rc == 1:
         line = (out.strip().splitlines() or [""])[-1]
+        m = {}
+        try:
+            with open(os.path.join(case.out_dir, "metrics.json")) as f:
+                m = json.load(f)
+        except (OSError, ValueError):
+            pass
+        why = [w for w, flag in (("collision", m.get("collision")), ("deadlock", m.get("deadlock")),
+                                 ("zone limit violated while both moved", m.get("limit_violated_moving")),
+                                 ("coverage", m.get("coverage_ok") is False)) if flag]
+        line = "%s [%s]" % (line, ", ".join(why) or "see metrics.json")
         if "time limit" in text:
             return BAD_TIME_LIMIT, line
-        if "collision" in text.lower():
+        if m.get("collision"):
             return BAD_COLLISION, line
         return BAD_FAILED_RUN, line
     return BAD_OTHER, "exit %d: %s" % (rc, err.strip()[-300:])
@@ -348,6 +362,47 @@ def build_cases(builder, keys, ranges_by_base):
     return cases
 
 
+def strict_parsing_cases(builder):
+    """The command-line integers and the YAML structure: each must end in exit 2 naming the
+    option or key (and the file, for a file)."""
+    cases = []
+    pair = os.path.join(builder.config_dir, "scenarios", "test_short_pair.yaml")
+    paper = os.path.join(builder.config_dir, "fields", "paper.yaml")
+    for value in ("-1", "4294967297", "3x", "+2", ""):
+        d = builder.new_dir()
+        cases.append(Case("plan", "cli", "cli", "--skip", value, False,
+                          [builder.plan, paper, "--skip", value, "--png", os.path.join(d, "p.png")], [], d))
+    for value in ("99999999999999999999999", "-1", "1e3"):
+        d = builder.new_dir()
+        cases.append(Case("batch", "cli", "cli", "--seed", value, False,
+                          [builder.batch, "--scenario", pair, "--out", d, "--seed", value], [], d))
+    with open(pair) as f:
+        text = f.read()
+    variants = {
+        "a key that is a list": (text + "? [a, b]\n: 1\n", "[a, b]"),
+        "a key given twice": (text + "name: again\n", "name = <duplicate key>"),
+        "a nested key given twice": (text.replace("sim: {seed: 5}", "sim: {seed: 5, seed: 6}"), "sim.seed = <duplicate key>"),
+        "an empty file": ("# comments only\n", "is empty"),
+    }
+    for what, (body, named) in variants.items():
+        d = builder.new_dir()
+        cfg = os.path.join(d, "scenario.yaml")
+        with open(cfg, "w") as f:
+            f.write(body)
+        argv = [builder.batch, "--scenario", cfg, "--config-dir", builder.config_dir, "--out", os.path.join(d, "out")]
+        cases.append(Case("batch", "yaml", "yaml", named, what, False, argv, [cfg], d))
+        field = os.path.join(d, "field.yaml")
+        with open(field, "w") as f:
+            f.write("field: {type: rectangle, row_length: 40.0, swaths: 4, swath_width: 2.2, headland_depth: 7.0}\n" +
+                    ("planner: {skip: 1, skip: 2}\n" if "twice" in what else "? [a, b]\n: 1\n" if "list" in what else ""))
+        if "empty" in what:
+            open(field, "w").close()
+        named_plan = "planner.skip = <duplicate key>" if "twice" in what else named
+        cases.append(Case("plan", "yaml", "yaml", named_plan, what, False,
+                          [builder.plan, field, "--png", os.path.join(d, "p.png")], [field], d))
+    return cases
+
+
 def main(argv):
     out_file, repo = argv[1], argv[2]
     report = Report("config_property_test", out_file)
@@ -362,7 +417,7 @@ def main(argv):
     ranges_by_base = {b: print_ranges(batch, os.path.join(repo, "config", "scenarios", b + ".yaml"),
                                       os.path.join(repo, "config")) for b in BASES}
     builder = Builder(repo, batch, plan, tmp)
-    cases = build_cases(builder, keys, ranges_by_base)
+    cases = build_cases(builder, keys, ranges_by_base) + strict_parsing_cases(builder)
     print("config_property_test: %d keys (%s), %d runs, 2 workers" % (
         sum(len(k) for k in keys.values()), ", ".join("%s %d" % (k, len(v)) for k, v in keys.items()), len(cases)),
         flush=True)

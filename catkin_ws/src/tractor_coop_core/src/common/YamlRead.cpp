@@ -192,6 +192,15 @@ std::vector<double> YamlReader::getDoubles(const std::string& key) const {
   return out;
 }
 
+void YamlReader::failEnum(const std::string& key, const std::string& text, const std::vector<std::string>& allowed) const {
+  std::string list;
+  for (std::size_t i = 0; i < allowed.size(); ++i) {
+    if (i > 0) list += i + 1 == allowed.size() ? " or " : ", ";
+    list += allowed[i];
+  }
+  failInput(name(key), text, "must be " + list);
+}
+
 void YamlReader::rejectUnknownKeys(const std::vector<std::string>& known) const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {

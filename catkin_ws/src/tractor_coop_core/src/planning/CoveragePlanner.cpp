@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "tractor_coop_core/common/Validate.hpp"
 #include "NumberText.hpp"
@@ -11,22 +13,34 @@ namespace tractor_coop {
 using planning_detail::numText;
 namespace {
 
-std::string orderName(PlanOptions::Order o) { return o == PlanOptions::Order::Adjacent ? "adjacent" : "skip"; }
+// The config names of each enum: read with YamlReader::getEnum, written by nameOf.
+template <class E>
+using Names = std::vector<std::pair<std::string, E>>;
 
-std::string turnChoiceName(PlanOptions::TurnChoice c) {
-  switch (c) {
-    case PlanOptions::TurnChoice::Auto:
-      return "auto";
-    case PlanOptions::TurnChoice::UTurn9:
-      return "u_turn";
-    case PlanOptions::TurnChoice::Forward:
-      return "forward";
-  }
-  return "auto";
+const Names<PlanOptions::Order>& orderNames() {
+  static const Names<PlanOptions::Order> n{{"adjacent", PlanOptions::Order::Adjacent}, {"skip", PlanOptions::Order::Skip}};
+  return n;
 }
 
-std::string formationSideName(PlanOptions::FormationSide s) {
-  return s == PlanOptions::FormationSide::Fixed ? "fixed" : "inner";
+const Names<PlanOptions::TurnChoice>& turnChoiceNames() {
+  static const Names<PlanOptions::TurnChoice> n{{"auto", PlanOptions::TurnChoice::Auto},
+                                                {"u_turn", PlanOptions::TurnChoice::UTurn9},
+                                                {"forward", PlanOptions::TurnChoice::Forward}};
+  return n;
+}
+
+const Names<PlanOptions::FormationSide>& formationSideNames() {
+  static const Names<PlanOptions::FormationSide> n{{"fixed", PlanOptions::FormationSide::Fixed},
+                                                   {"inner", PlanOptions::FormationSide::Inner}};
+  return n;
+}
+
+template <class E>
+std::string nameOf(const Names<E>& names, E value) {
+  for (const auto& n : names) {
+    if (n.second == value) return n.first;
+  }
+  return names.front().first;  // unreachable: every value has a name
 }
 
 Pose2 poseOf(const TrajectoryPoint& p) { return {p.x, p.y, p.yaw}; }
@@ -276,33 +290,10 @@ PlanOptions PlanOptions::fromYaml(const YamlReader& r) {
                        "settle", "back_up", "longitudinal_spacing", "pass_point_spacing", "turn_point_spacing",
                        "boundary_margin", "max_side_overshoot", "require_turns_inside", "formation_side"});
   PlanOptions o;
-  const std::string order = r.getString("order", orderName(o.order));
-  if (order == "adjacent") {
-    o.order = Order::Adjacent;
-  } else if (order == "skip") {
-    o.order = Order::Skip;
-  } else {
-    failInput(r.name("order"), order, "must be adjacent or skip");
-  }
+  o.order = r.getEnum("order", orderNames(), o.order);
   o.skip = r.getInt("skip", o.skip);
-  const std::string turn = r.getString("turn_type", turnChoiceName(o.turn_type));
-  if (turn == "auto") {
-    o.turn_type = TurnChoice::Auto;
-  } else if (turn == "u_turn") {
-    o.turn_type = TurnChoice::UTurn9;
-  } else if (turn == "forward") {
-    o.turn_type = TurnChoice::Forward;
-  } else {
-    failInput(r.name("turn_type"), turn, "must be auto, u_turn or forward");
-  }
-  const std::string side = r.getString("formation_side", formationSideName(o.formation_side));
-  if (side == "fixed") {
-    o.formation_side = FormationSide::Fixed;
-  } else if (side == "inner") {
-    o.formation_side = FormationSide::Inner;
-  } else {
-    failInput(r.name("formation_side"), side, "must be fixed or inner");
-  }
+  o.turn_type = r.getEnum("turn_type", turnChoiceNames(), o.turn_type);
+  o.formation_side = r.getEnum("formation_side", formationSideNames(), o.formation_side);
   o.min_turn_radius = r.getDouble("min_turn_radius", o.min_turn_radius);
   o.work_speed_kmh = r.getDouble("work_speed_kmh", o.work_speed_kmh);
   o.turn_speed_kmh = r.getDouble("turn_speed_kmh", o.turn_speed_kmh);
@@ -321,10 +312,10 @@ PlanOptions PlanOptions::fromYaml(const YamlReader& r) {
 
 YAML::Node PlanOptions::toYaml() const {
   YAML::Node n;
-  n["order"] = orderName(order);
+  n["order"] = nameOf(orderNames(), order);
   n["skip"] = skip;
-  n["turn_type"] = turnChoiceName(turn_type);
-  n["formation_side"] = formationSideName(formation_side);
+  n["turn_type"] = nameOf(turnChoiceNames(), turn_type);
+  n["formation_side"] = nameOf(formationSideNames(), formation_side);
   n["min_turn_radius"] = numText(min_turn_radius);
   n["work_speed_kmh"] = numText(work_speed_kmh);
   n["turn_speed_kmh"] = numText(turn_speed_kmh);

@@ -205,14 +205,7 @@ Plan planFromYaml(const std::string& text) {
     for (std::size_t s = 0; s < listSize(rn, "segments"); ++s) {
       const YamlReader sn = item(rn, "segments", s);
       Segment seg;
-      const std::string kind = sn.getString("kind");
-      if (kind == "pass") {
-        seg.kind = Segment::Kind::Pass;
-      } else if (kind == "turn") {
-        seg.kind = Segment::Kind::Turn;
-      } else {
-        failInput(sn.name("kind"), kind, "must be pass or turn");
-      }
+      seg.kind = sn.getEnum<Segment::Kind>("kind", {{"pass", Segment::Kind::Pass}, {"turn", Segment::Kind::Turn}});
       seg.swath = sn.getInt("swath");
       seg.next_swath = sn.getInt("next_swath");
       const auto x = doubleList(sn, "x"), y = doubleList(sn, "y"), yaw = doubleList(sn, "yaw"),

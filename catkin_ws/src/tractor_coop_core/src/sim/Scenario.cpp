@@ -240,14 +240,7 @@ ScenarioOptions ScenarioOptions::fromYaml(const YamlReader& r, const std::string
   ScenarioOptions s;
   s.name = r.getString("name");
   s.description = r.getString("description", "");
-  const std::string mode = r.getString("mode", "formation");
-  if (mode == "formation") {
-    s.mode = Mode::Formation;
-  } else if (mode == "single") {
-    s.mode = Mode::Single;
-  } else {
-    failInput(r.name("mode"), mode, "must be 'formation' or 'single'");
-  }
+  s.mode = r.getEnum<Mode>("mode", {{"formation", Mode::Formation}, {"single", Mode::Single}}, Mode::Formation);
 
   // Field: a file whose root holds `field:` (config/fields/*.yaml) or an inline map.
   if (!r.has("field")) failInput(r.name("field"), "<missing>", "is required (a file name or a field map)");

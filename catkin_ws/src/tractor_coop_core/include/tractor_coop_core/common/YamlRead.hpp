@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tractor_coop {
@@ -43,11 +44,30 @@ class YamlReader {
   std::string getString(const std::string& key, const std::string& fallback) const;
   std::vector<double> getDoubles(const std::string& key) const;
 
+  /// One of the named values: `names` maps each allowed name to its value; any other text is an
+  /// InvalidInput listing the allowed names ("must be adjacent or skip"). Required.
+  template <class E>
+  E getEnum(const std::string& key, const std::vector<std::pair<std::string, E>>& names) const {
+    const std::string text = getString(key);
+    for (const auto& n : names) {
+      if (n.first == text) return n.second;
+    }
+    std::vector<std::string> allowed;
+    for (const auto& n : names) allowed.push_back(n.first);
+    failEnum(key, text, allowed);
+  }
+  /// The same, `fallback` when the key is absent.
+  template <class E>
+  E getEnum(const std::string& key, const std::vector<std::pair<std::string, E>>& names, E fallback) const {
+    return has(key) ? getEnum(key, names) : fallback;
+  }
+
   /// Throws InvalidInput if the map holds a key not in `known` (catches typos in configs).
   void rejectUnknownKeys(const std::vector<std::string>& known) const;
 
  private:
   YAML::Node required(const std::string& key) const;
+  [[noreturn]] void failEnum(const std::string& key, const std::string& text, const std::vector<std::string>& allowed) const;
   YAML::Node node_;
   std::string path_;
 };

@@ -5,7 +5,7 @@
 # lock-step sim clock at the same fixed rate (launch/sim_host_rt1.launch: stub ECU, navigator,
 # link_client; launch/sim_host_rt2.launch: stub ECU, navigator, cooperation server); the link is
 # LCM over the veth (ttl=1). The job is config/scenarios/test_short_pair.yaml. An agent in each
-# namespace (two_host_job_check.py agent) records that host's ground truth, states, commands and
+# namespace (tractor_coop_systest.two_host_job agent) records that host's ground truth, states, commands and
 # link state with CLOCK_MONOTONIC times (the same in every namespace); the checker outside waits
 # until both tractors are in the headland turn, takes the veth down for ~3 s, asserts both stop
 # (true speed 0) within the derived bound and stay stopped, takes it up, asserts both resume and
@@ -15,7 +15,6 @@
 set -u
 source "$(dirname "$0")/../scripts/lib/systest_env.sh" "${1:-}" two_host_job_test
 source "$REPO/scripts/lib/netns.sh"
-HERE=$REPO/test
 NS1=tcoop_job1; NS2=tcoop_job2; V1=tcoop_jv1; V2=tcoop_jv2
 IP1=10.78.0.1; IP2=10.78.0.2
 URL="udpm://239.255.76.67:7667?ttl=1"  # each namespace has its own network: no clash with other runs
@@ -54,8 +53,8 @@ netns_setup $NS1 $NS2 $V1 $V2 $IP1 $IP2 || systest_setup_failed "network namespa
 RUN_ID=$(cat /proc/sys/kernel/random/uuid)
 netns_run $NS1 $IP1 "$TMP/master_rt1.log" rosmaster --core -p 11311
 netns_run $NS2 $IP2 "$TMP/master_rt2.log" rosmaster --core -p 11311
-netns_run $NS1 $IP1 "$TMP/agent_rt1.log" $PY "$HERE/two_host_job_check.py" agent rt1 "$TMP/events_rt1.jsonl"
-netns_run $NS2 $IP2 "$TMP/agent_rt2.log" $PY "$HERE/two_host_job_check.py" agent rt2 "$TMP/events_rt2.jsonl"
+netns_run $NS1 $IP1 "$TMP/agent_rt1.log" $PY -m tractor_coop_systest.two_host_job agent rt1 "$TMP/events_rt1.jsonl"
+netns_run $NS2 $IP2 "$TMP/agent_rt2.log" $PY -m tractor_coop_systest.two_host_job agent rt2 "$TMP/events_rt2.jsonl"
 for id in rt1 rt2; do
   if [ $id = rt1 ]; then ns=$NS1; ip=$IP1; else ns=$NS2; ip=$IP2; fi
   mkdir -p "$TMP/$id"
@@ -67,7 +66,7 @@ stage "started the masters, agents and hosts"
 netns_wait_master $NS1 $IP1 30 || systest_setup_failed "ROS master in $NS1 did not come up within 30 s: $(tail -n 5 "$TMP/master_rt1.log" | tr '\n' ' ')"
 netns_wait_master $NS2 $IP2 30 || systest_setup_failed "ROS master in $NS2 did not come up within 30 s: $(tail -n 5 "$TMP/master_rt2.log" | tr '\n' ' ')"
 stage "both masters answer"
-$PY "$HERE/two_host_job_check.py" check --out "$OUT" --dir "$TMP" --ns1 $NS1 --ns2 $NS2 --veth1 $V1 --veth2 $V2 \
+$PY -m tractor_coop_systest.two_host_job check --out "$OUT" --dir "$TMP" --ns1 $NS1 --ns2 $NS2 --veth1 $V1 --veth2 $V2 \
   --rate "$RATE" --job-tool "$JOB" --scenario "$TMP/rt2/scenario.yaml" &
 NETNS_PIDS+=($!)
 wait $!  # in the background so a SIGINT / SIGTERM runs the cleanup trap at once, not after the checker

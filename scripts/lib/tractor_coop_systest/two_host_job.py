@@ -1,5 +1,4 @@
-#!/usr/bin/python3
-"""Checking side of two_host_job_test.sh (link loss during a headland turn, two hosts, full stack).
+"""Checking side of test/two_host_job_test.sh (link loss during a headland turn, two hosts, full stack).
 
 `agent rt1|rt2 FILE`: a rospy node inside one tractor's namespace (its own roscore, sim time). For
 every ground-truth pose of its tractor it appends one sample line (CLOCK_MONOTONIC time, which is the

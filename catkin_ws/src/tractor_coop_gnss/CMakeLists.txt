@@ -64,12 +64,12 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(gnss_lockstep_check gnss_input gnss_sim ${catkin_EXPORTED_TARGETS})
   target_compile_options(gnss_lockstep_check PRIVATE -Wall -Wextra -Werror)
 
-  # The repo's table-driven bad-configuration test (test/config_validation_test.cpp): a plain gtest
+  # The table-driven bad-configuration test (test/config_validation_test.cpp): a plain gtest
   # executable, not a catkin test; test/config_validation_test.sh runs it together with the
   # navigator start-up checks. Built here because it needs the core, this package and the link.
   find_package(GTest REQUIRED)
   find_package(tractor_coop_link REQUIRED)
-  add_executable(config_validation_test test/config_validation_build.cpp)
+  add_executable(config_validation_test test/config_validation_test.cpp)
   target_include_directories(config_validation_test SYSTEM PRIVATE ${tractor_coop_link_INCLUDE_DIRS})
   target_link_libraries(config_validation_test ${PROJECT_NAME} ${tractor_coop_link_LIBRARIES} ${catkin_LIBRARIES}
     GTest::gtest GTest::gtest_main)

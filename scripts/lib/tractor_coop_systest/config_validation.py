@@ -1,5 +1,5 @@
-"""Config validation at start-up. Two parts, one JUnit file ($1):
- 1. config_validation_test (test/config_validation_test.cpp, built by tractor_coop_gnss): the
+"""Config validation at start-up. Two parts, one JUnit file (the first argument):
+ 1. config_validation_test (tractor_coop_gnss/test/config_validation_test.cpp, built by that package): the
     table of bad configurations, each loaded as the nodes load it, each failing with an error
     naming the parameter.
  2. The real navigator node started with bad parameters (wrong CAN interface name, missing

@@ -19,7 +19,7 @@
   <arg name="journal_file" default="/var/lib/tractor_coop/rt2.journal" doc="durable progress journal: a respawned navigator resumes there ('' = none; delete it to start the job again)"/>
 
   <group ns="rt2">
-    <param name="robot_description" command="/usr/bin/python3 $(dirname)/../scripts/lib/make_urdf.py $(arg tractor_config)"/>
+    <param name="robot_description" command="/usr/bin/python3 $(find tractor_coop_viz)/scripts/make_urdf.py $(arg tractor_config)"/>
     <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher" required="true"/>
 
     <node name="navigator" pkg="tractor_coop_nav" type="navigator" output="screen"

@@ -54,7 +54,7 @@
       <param name="can_interface" value="$(arg id)_$(arg run_id)"/>
       <param if="$(eval journal_file != '')" name="journal_file" value="$(arg journal_file)"/>
     </node>
-    <param name="robot_description" command="/usr/bin/python3 $(dirname)/../../scripts/lib/make_urdf.py $(arg tractor_config)"/>
+    <param name="robot_description" command="/usr/bin/python3 $(find tractor_coop_viz)/scripts/make_urdf.py $(arg tractor_config)"/>
     <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher"/>
   </group>
 </launch>

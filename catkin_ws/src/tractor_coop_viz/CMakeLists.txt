@@ -42,7 +42,7 @@ install(TARGETS ${PROJECT_NAME}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS coop_markers coop_snapshot RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-catkin_install_python(PROGRAMS scripts/check_snapshot.py
+catkin_install_python(PROGRAMS scripts/check_snapshot.py scripts/make_urdf.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
@@ -55,7 +55,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_urdf_test test/urdf_test.cpp)
   find_package(yaml-cpp REQUIRED)  # the test reads the tractor configs itself
   target_link_libraries(${PROJECT_NAME}_urdf_test ${catkin_LIBRARIES} yaml-cpp gtest_main)
-  target_compile_definitions(${PROJECT_NAME}_urdf_test PRIVATE TRACTOR_COOP_REPO_DIR="${PROJECT_SOURCE_DIR}/../../..")
+  target_compile_definitions(${PROJECT_NAME}_urdf_test PRIVATE TRACTOR_COOP_REPO_DIR="${PROJECT_SOURCE_DIR}/../../.."
+    TRACTOR_COOP_MAKE_URDF="${PROJECT_SOURCE_DIR}/scripts/make_urdf.py")
   target_compile_options(${PROJECT_NAME}_urdf_test PRIVATE -Wall -Wextra -Werror)
   # tf tree and markers of the running simulation (sim_pair.launch: robot_state_publisher x2, navigators, coop_markers).
   add_rostest_gtest(${PROJECT_NAME}_ros_test test/viz_ros.test test/viz_ros_test.cpp)

@@ -15,6 +15,7 @@
 namespace {
 
 const std::string kRepo = TRACTOR_COOP_REPO_DIR;
+const std::string kMakeUrdf = TRACTOR_COOP_MAKE_URDF;  // this package's scripts/make_urdf.py
 
 int run(const std::string& cmd) {
   const int status = std::system((cmd + " > /dev/null 2>&1").c_str());
@@ -98,7 +99,7 @@ class UrdfTest : public ::testing::TestWithParam<std::string> {
 TEST_P(UrdfTest, CheckUrdfAcceptsIt) { EXPECT_EQ(run("check_urdf " + urdfFile()), 0) << urdfFile(); }
 
 TEST_P(UrdfTest, RegeneratingFromTheConfigGivesTheShippedFile) {
-  const std::string cmd = "cd -P " + kRepo + " && /usr/bin/python3 scripts/lib/make_urdf.py " + configName() +
+  const std::string cmd = "cd -P " + kRepo + " && /usr/bin/python3 " + kMakeUrdf + " " + configName() +
                           " --source-name " + configName() + " --check urdf/" + id() + ".urdf";
   EXPECT_EQ(run(cmd), 0) << cmd;
 }
@@ -108,7 +109,7 @@ TEST_P(UrdfTest, GeneratorRejectsAConfigWithoutFootprint) {
   YAML::Node c = config();
   c.remove("footprint");
   std::ofstream(bad) << c;
-  EXPECT_EQ(run("/usr/bin/python3 " + kRepo + "/scripts/lib/make_urdf.py " + bad), 2);
+  EXPECT_EQ(run("/usr/bin/python3 " + kMakeUrdf + " " + bad), 2);
 }
 
 TEST_P(UrdfTest, DimensionsAndFramesComeFromTheConfig) {

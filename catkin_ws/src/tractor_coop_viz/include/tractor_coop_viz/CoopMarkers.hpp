@@ -21,7 +21,7 @@ struct CoopMarkersOptions {
   static CoopMarkersOptions fromParams(const ros::NodeHandle& pnh);
 };
 
-/// Colour of the i-th tractor (0: RT1 red, 1: RT2 blue), the same as its URDF body (scripts/lib/make_urdf.py).
+/// Colour of the i-th tractor (0: RT1 red, 1: RT2 blue), the same as its URDF body (scripts/make_urdf.py).
 std_msgs::ColorRGBA tractorColour(std::size_t index);
 
 /// The coop_markers node: plans the job once, subscribes <id>/state (TractorState) and safety_status

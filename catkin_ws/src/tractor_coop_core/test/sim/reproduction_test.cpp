@@ -1,7 +1,8 @@
-// Reproduction of Zhang & Noguchi 2016's simulation results from freshly computed runs (nothing is
-// read from a stored file): the orderings, waits within 25 % of the paper's Table 1, efficiencies
-// within 5 percentage points, and the safety invariants in every scenario. docs/reproduction.md
-// (scripts/reproduce) shows the same figures side by side.
+// Reproduction of Zhang & Noguchi 2016's simulation results from freshly computed runs (no result is
+// read from a stored file; the paper's figures come from config/reference/paper_figures.yaml): the
+// orderings, waits within 25 % of the paper's Table 1, efficiencies within 5 percentage points, and
+// the safety invariants in every scenario. docs/reproduction.md (scripts/reproduce) shows the same
+// figures side by side.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -10,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "tractor_coop_core/common/YamlRead.hpp"
 #include "tractor_coop_core/planning/CoveragePlanner.hpp"
 #include "tractor_coop_core/sim/BatchSimulator.hpp"
 
@@ -17,6 +19,22 @@ namespace tractor_coop {
 namespace {
 
 const std::string kScenarios = std::string(TRACTOR_COOP_REPO_DIR) + "/config/scenarios";
+
+// The paper's figures and our tolerances, the same file scripts/reproduce reads for
+// docs/reproduction.md.
+const YamlReader& paper() {
+  static const YamlReader figures =
+      YamlReader::fromFile(std::string(TRACTOR_COOP_REPO_DIR) + "/config/reference/paper_figures.yaml");
+  return figures;
+}
+double paperFigure(const std::string& group, const std::string& key) { return paper().child(group).getDouble(key); }
+double waitTolerance() { return paperFigure("tolerance", "wait_rel"); }
+double workTimeTolerance() { return paperFigure("tolerance", "work_time_rel"); }
+double efficiencyTolerance() { return paperFigure("tolerance", "efficiency_pp") / 100.0; }
+double paperEfficiency(const std::string& scenario) {
+  return paperFigure("efficiency_improvement_pct", scenario) / 100.0;
+}
+double paperWorkTime(const std::string& key) { return paperFigure("work_time_min", key); }
 
 class Reproduction : public ::testing::Test {
  protected:
@@ -65,12 +83,18 @@ class Reproduction : public ::testing::Test {
 // 3 -> 6 by Eq. 16 with m = 5, the only skip order 6 paths admit): the skip1 scenario's turns, split
 // by the number of paths they skip (waitSkipping).
 struct PaperWaits {
-  const char* scenario;
+  std::string scenario;
   double rt1;
   double rt2;
 };
-constexpr PaperWaits kTable1[] = {
-    {"adjacent_rectangle", 25.5, 24.4}, {"skip1", 17.6, 16.2}, {"skip2", 12.4, 11.2}, {"adjacent_circle", 40.8, 38.3}};
+std::vector<PaperWaits> table1() {
+  std::vector<PaperWaits> rows;
+  for (const char* scenario : {"adjacent_rectangle", "skip1", "skip2", "adjacent_circle"}) {
+    const YamlReader row = paper().child("table1_wait_per_turn_s").child(scenario);
+    rows.push_back({scenario, row.getDouble("rt1"), row.getDouble("rt2")});
+  }
+  return rows;
+}
 
 // Known gaps against the paper are DISABLED_ tests with the reason beside them: they keep the
 // paper's tolerance unchanged, gtest reports them as disabled (scripts/test counts them as skipped),
@@ -136,7 +160,8 @@ TEST_F(Reproduction, OrderingsHold) {
 // ordering and its 25 % (AdjacentWaitsWithin25PercentOfTable1).
 TEST_F(Reproduction, DISABLED_CircleRt2WaitsLongerThanRectangleAndNearTable1) {
   EXPECT_GT(wait("adjacent_circle", 1), wait("adjacent_rectangle", 1)) << "circle waits longer than rectangle (RT2)";
-  EXPECT_NEAR(wait("adjacent_circle", 1), 38.3, 0.25 * 38.3);
+  const double paper_rt2 = table1().back().rt2;
+  EXPECT_NEAR(wait("adjacent_circle", 1), paper_rt2, waitTolerance() * paper_rt2);
 }
 
 TEST_F(Reproduction, SkipTwoWaitsLessThanSkipOne) {
@@ -148,17 +173,17 @@ TEST_F(Reproduction, SkipTwoWaitsLessThanSkipOne) {
 
 void expectTable1(const std::string& scenario, double wait_rt1, double wait_rt2, double paper_rt1, double paper_rt2) {
   SCOPED_TRACE(scenario);
-  EXPECT_NEAR(wait_rt1, paper_rt1, 0.25 * paper_rt1) << "RT1";
-  EXPECT_NEAR(wait_rt2, paper_rt2, 0.25 * paper_rt2) << "RT2";
+  EXPECT_NEAR(wait_rt1, paper_rt1, waitTolerance() * paper_rt1) << "RT1";
+  EXPECT_NEAR(wait_rt2, paper_rt2, waitTolerance() * paper_rt2) << "RT2";
 }
 
 TEST_F(Reproduction, AdjacentWaitsWithin25PercentOfTable1) {
-  for (const PaperWaits& p : kTable1) {
+  for (const PaperWaits& p : table1()) {
     const std::string name = p.scenario;
     if (name.rfind("adjacent", 0) != 0) continue;
     if (name == "adjacent_circle") {
       // RT2's circle wait is a known gap (DISABLED_CircleRt2WaitsLongerThanRectangleAndNearTable1).
-      EXPECT_NEAR(wait(name, 0), p.rt1, 0.25 * p.rt1) << "adjacent_circle RT1";
+      EXPECT_NEAR(wait(name, 0), p.rt1, waitTolerance() * p.rt1) << "adjacent_circle RT1";
       continue;
     }
     expectTable1(name, wait(name, 0), wait(name, 1), p.rt1, p.rt2);
@@ -168,7 +193,7 @@ TEST_F(Reproduction, AdjacentWaitsWithin25PercentOfTable1) {
 // The skip run with the paper's nine-step turn (C->D forward): 17.3 / 15.9 s over turns skipping 1
 // path, 13.8 / 12.2 s over those skipping 2, against 17.6 / 16.2 and 12.4 / 11.2 s.
 TEST_F(Reproduction, SkipWaitsWithin25PercentOfTable1) {
-  for (const PaperWaits& p : kTable1) {
+  for (const PaperWaits& p : table1()) {
     const std::string name = p.scenario;
     if (name.rfind("skip", 0) != 0) continue;
     const int skipped = name == "skip1" ? 1 : 2;
@@ -177,8 +202,9 @@ TEST_F(Reproduction, SkipWaitsWithin25PercentOfTable1) {
 }
 
 TEST_F(Reproduction, LongSpacingAndLongRowEfficienciesWithin5Points) {
-  EXPECT_NEAR(run("spacing34").efficiency_improvement, 34.5 / 17.23 - 1.0, 0.05) << "paper: 17.23 min, ~100 %";
-  EXPECT_NEAR(run("field500").efficiency_improvement, 0.925, 0.05) << "paper: 92.5 %";
+  EXPECT_NEAR(run("spacing34").efficiency_improvement,
+              paperWorkTime("single_adjacent") / paperWorkTime("pair_spacing34") - 1.0, efficiencyTolerance());
+  EXPECT_NEAR(run("field500").efficiency_improvement, paperEfficiency("field500"), efficiencyTolerance()) << "field500";
 }
 
 // 78.5 % against the paper's 74.2 % at seed 1, 78.6 / 78.5 % at seeds 2 and 3. They gave 79.6 /
@@ -188,16 +214,19 @@ TEST_F(Reproduction, LongSpacingAndLongRowEfficienciesWithin5Points) {
 TEST_F(Reproduction, AdjacentEfficiencyWithin5PointsOnThreeSeeds) {
   for (const char* name : {"adjacent_rectangle", "adjacent_rectangle_seed2", "adjacent_rectangle_seed3"}) {
     SCOPED_TRACE(name);
-    EXPECT_NEAR(run(name).efficiency_improvement, 0.742, 0.05) << "paper: 19.8 vs 34.5 min";
+    EXPECT_NEAR(run(name).efficiency_improvement, paperEfficiency("adjacent_rectangle"), efficiencyTolerance());
     EXPECT_EQ(run(name).tractors.at(0).skipped_turn_steps, 0) << "every adjacent reverse leg keeps the limit";
   }
 }
 
 TEST_F(Reproduction, WorkTimesNearThePaper) {
   // Not a stated target; the paper's absolute times, within the same 25 % as the waits.
-  EXPECT_NEAR(run("adjacent_rectangle").total_time / 60.0, 19.8, 0.25 * 19.8);
-  EXPECT_NEAR(run("adjacent_rectangle").single_total_time / 60.0, 34.5, 0.25 * 34.5);
-  EXPECT_NEAR(run("spacing34").total_time / 60.0, 17.23, 0.25 * 17.23);
+  const double tol = workTimeTolerance();
+  const double pair = paperWorkTime("pair_adjacent_rectangle"), single = paperWorkTime("single_adjacent");
+  const double spacing34 = paperWorkTime("pair_spacing34");
+  EXPECT_NEAR(run("adjacent_rectangle").total_time / 60.0, pair, tol * pair);
+  EXPECT_NEAR(run("adjacent_rectangle").single_total_time / 60.0, single, tol * single);
+  EXPECT_NEAR(run("spacing34").total_time / 60.0, spacing34, tol * spacing34);
 }
 
 }  // namespace

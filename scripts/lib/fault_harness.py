@@ -96,15 +96,6 @@ def tool(pkg, exe):
     return p.stdout.strip().splitlines()[0] if p.stdout.strip() else ""
 
 
-def plant_stop_lag(v, tau, max_decel, standstill):
-    """s for a VehiclePlant's speed to fall from v to `standstill` (m/s) after a zero speed command
-    has passed the dead time: first order with time constant tau, the decrease limited to max_decel."""
-    knee = max_decel * tau  # above it the decrease is max_decel-limited
-    t = (v - knee) / max_decel if v > knee else 0.0
-    low = min(v, knee)
-    return t + (tau * math.log(low / standstill) if low > standstill else 0.0)
-
-
 class Abort(Exception):
     """A check the rest of the test depends on failed: finish() writes what there is."""
 

@@ -17,20 +17,15 @@ import signal
 import sys
 import time
 
-import yaml
-
-from fault_harness import Abort, PairRun, Report, plant_stop_lag, run_test
-from tractor_coop_systest import REPO
+from fault_harness import Abort, PairRun, Report, run_test
+from tractor_coop_systest import REPO, vehicle
 
 out_file, repo = sys.argv[1], REPO
 SILENCE_TIMEOUT = 5.0   # s wall, sim_pair.launch's sim_clock ~silence_timeout
 COMMAND_TIMEOUT = 0.3   # s, ECU ~command_timeout (docs/can.md)
 ECU_CYCLE = 0.05        # s, sim_tractor.launch ecu_cycle
 SAMPLE = 0.1            # s, ground-truth period (GNSS epoch)
-with open(os.path.join(repo, "config/tractors/rt1.yaml")) as f:
-    MAX_DECEL = float(yaml.safe_load(f)["vehicle"]["max_decel"])
-with open(os.path.join(repo, "config/tractors/rt2.yaml")) as f:
-    RT2 = yaml.safe_load(f)["vehicle"]
+RT2 = vehicle.figures("rt2")  # the core's vehicle parameters, SI
 STATE_TIMEOUT = 0.5     # s, the server's ~state_timeout (docs/server.md)
 PERIOD = 0.1            # s, server cycle and navigator control period
 STANDSTILL = 0.05       # m/s for RT2, stopped through its speed command (exponential speed decay)
@@ -86,13 +81,14 @@ def body(run):
                  (detect, COMMAND_TIMEOUT, ECU_CYCLE))
     ok = run.wait_for(lambda: run.clock[-1][1] > last_cmd + 30.0, 30.0)  # both tractors have time to stop
     t_stop1 = run.stop_after("rt1", last_cmd)
-    bound = COMMAND_TIMEOUT + ECU_CYCLE + v_freeze / MAX_DECEL + SAMPLE
+    ecu_stop = vehicle.ecu_stop_time("rt1", v_freeze)
+    bound = COMMAND_TIMEOUT + ECU_CYCLE + ecu_stop + SAMPLE
     if report.check("rt1_stops", t_stop1 is not None, "rt1 not at a standstill after the freeze"):
         report.measure("rt1_stop_time", t_stop1 - last_cmd, "s sim after the last command")
         report.measure("rt1_stop_time_bound", bound, "s sim")
         report.check("rt1_stop_within_bound", t_stop1 - last_cmd <= bound,
-                     "stopped %.2f s after the last command, bound %.2f s (0.3 + 0.05 + %.3f / %.2f + 0.1)" %
-                     (t_stop1 - last_cmd, bound, v_freeze, MAX_DECEL))
+                     "stopped %.2f s after the last command, bound %.2f s (0.3 + 0.05 + ECU stop %.3f s from %.3f m/s"
+                     " + 0.1)" % (t_stop1 - last_cmd, bound, ecu_stop, v_freeze))
     # RT2: held by the cooperation (RT1's state stale) and at a standstill.
     with run.lock:
         held = [m.status for w, m in run.states["rt2"] if w > wall_freeze and m.stopped]
@@ -107,8 +103,8 @@ def body(run):
         with run.lock:
             v2 = max(run.speed_at("rt2", i) for i, r in enumerate(run.truth["rt2"])
                      if i >= 2 and sim_freeze <= r[1] <= t_stop2)
-        bound2 = STATE_TIMEOUT + PERIOD + PERIOD + float(RT2["dead_time"]) + plant_stop_lag(
-            v2, float(RT2["speed_time_constant"]), float(RT2["max_decel"]), STANDSTILL) + SAMPLE
+        bound2 = STATE_TIMEOUT + PERIOD + PERIOD + RT2["dead_time"] + vehicle.stop_time(
+            "rt2", v2, STANDSTILL) + SAMPLE
         report.measure("rt2_stop_time", t_stop2 - sim_freeze, "s sim after the freeze")
         report.measure("rt2_stop_time_bound", bound2, "s sim (peak %.3f m/s)" % v2)
         report.check("rt2_stop_within_bound", t_stop2 - sim_freeze <= bound2,

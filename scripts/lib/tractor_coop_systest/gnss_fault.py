@@ -19,8 +19,8 @@ import time
 
 import yaml
 
-from fault_harness import Abort, PairRun, Report, plant_stop_lag, run_test
-from tractor_coop_systest import REPO
+from fault_harness import Abort, PairRun, Report, run_test
+from tractor_coop_systest import REPO, vehicle
 
 out_file, repo = sys.argv[1], REPO
 RT = "rt2"
@@ -30,9 +30,7 @@ SAMPLE = 0.1         # s, ground-truth period
 HOLD = 15.0          # s of sim time each fault lasts once the tractor stands
 with open(os.path.join(repo, "config/tractors/%s.yaml" % RT)) as f:
     cfg = yaml.safe_load(f)
-DEAD_TIME = float(cfg["vehicle"]["dead_time"])
-TAU = float(cfg["vehicle"]["speed_time_constant"])
-MAX_DECEL = float(cfg["vehicle"]["max_decel"])
+DEAD_TIME = vehicle.figures(RT)["dead_time"]  # the core's vehicle parameters, SI
 EPOCH = float(cfg["gnss"]["period"])
 STANDSTILL = 0.05    # m/s: below the tracker's creep speed (the plant's speed decays exponentially)
 STARTUP_REASONS = ("", "recovering")  # once the pose was first good
@@ -47,8 +45,8 @@ def after_first_good(reasons):
 
 
 def lag(v):
-    """s for RT2's speed to fall from v to STANDSTILL once the zero command acts."""
-    return plant_stop_lag(v, TAU, MAX_DECEL, STANDSTILL)
+    """s for RT2's speed to fall from v to STANDSTILL once the zero command acts (the core's plant)."""
+    return vehicle.stop_time(RT, v, STANDSTILL)
 
 report = Report("gnss_fault_test", out_file)
 # Free-running (rate 0): gnss_sim and gnss_input are lock-step participants, each acknowledging an

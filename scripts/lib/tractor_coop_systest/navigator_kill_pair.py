@@ -20,10 +20,8 @@ import signal
 import sys
 import time
 
-import yaml
-
 from fault_harness import Abort, PairRun, Report, run_test
-from tractor_coop_systest import REPO
+from tractor_coop_systest import REPO, vehicle
 
 out_file, repo = sys.argv[1], REPO
 COMMAND_TIMEOUT = 0.3   # s, ECU ~command_timeout (docs/can.md)
@@ -31,8 +29,6 @@ ECU_CYCLE = 0.05        # s, sim_tractor.launch ecu_cycle
 SAMPLE = 0.1            # s, ground-truth period
 KILLED = "rt2"
 OTHER = "rt1"
-with open(os.path.join(repo, "config/tractors/%s.yaml" % KILLED)) as f:
-    MAX_DECEL = float(yaml.safe_load(f)["vehicle"]["max_decel"])
 
 report = Report("navigator_kill_pair_test", out_file)
 run = PairRun(report, repo, "navkill")
@@ -120,7 +116,7 @@ def body(run):
     report.measure("%s_commands_back_after" % KILLED, sim_back - last_cmd, "s sim (navigator down)")
 
     t_stop = run.stop_after(KILLED, last_cmd, hold=0.5)
-    bound = COMMAND_TIMEOUT + ECU_CYCLE + v_kill / MAX_DECEL + SAMPLE
+    bound = COMMAND_TIMEOUT + ECU_CYCLE + vehicle.ecu_stop_time(KILLED, v_kill) + SAMPLE
     if report.check("%s_stops" % KILLED, t_stop is not None and t_stop <= sim_back,
                     "%s not at a standstill before the respawned navigator commands it (stop %s, back %.2f)" %
                     (KILLED, t_stop, sim_back)):

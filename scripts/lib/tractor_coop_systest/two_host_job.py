@@ -20,6 +20,7 @@ import time
 
 from check_util import EventLog, Events, agent_or_check, finish_report, run_case, wait_for
 from fault_harness import Report
+from tractor_coop_systest import vehicle
 
 
 # ---------------------------------------------------------------- agent (inside a namespace)
@@ -75,17 +76,6 @@ def agent(side, path):
 
 
 # ---------------------------------------------------------------- checker (outside)
-def braking_time(v, p):
-    """s of plant time from a zero speed command taking effect at |v| to standstill
-    (core VehiclePlant: first-order lag `speed_time_constant` bounded by `max_decel`, held at 0
-    below 0.01 m/s)."""
-    v, tau, a = abs(v), p["speed_time_constant"], p["max_decel"]
-    if v <= 0.01:
-        return 0.0
-    knee = tau * a  # above it the decel limit binds, below it the exponential lag
-    return max(0.0, (v - knee) / a) + tau * math.log(min(v, knee) / 0.01) if knee > 0.01 else (v - 0.01) / a
-
-
 def check(a):
     import yaml
     ev = {"rt1": Events(os.path.join(a.dir, "events_rt1.jsonl")),
@@ -130,10 +120,8 @@ def check(a):
 
     def down_and_stop():
         scen = yaml.safe_load(open(a.scenario))
-        params = {}
-        for s in ev:
-            veh = yaml.safe_load(open(scen["tractors"][s]))["vehicle"]
-            params[s] = veh
+        tractors = {s: scen["tractors"][s] for s in ev}  # tractor config files
+        params = {s: vehicle.figures(tractors[s]) for s in ev}  # the core's vehicle parameters, SI
         nav_period = float(scen.get("sim", {}).get("nav_period", 0.1))
         t_down = time.monotonic()
         ctx["t_down"] = t_down
@@ -156,7 +144,8 @@ def check(a):
             # plus 0.5 s of wall-time scheduling slack on the loaded 2-core machine.
             vmax = max([abs(x["v"]) for x in ev[side].of("s", t_down)] or [0.0])
             p = params[side]
-            sim_part = 0.1 + nav_period + p["dead_time"] + braking_time(vmax, p)
+            # the core's plant from a zero command at vmax to its standstill (it zeroes below 0.01 m/s)
+            sim_part = 0.1 + nav_period + p["dead_time"] + vehicle.stop_time(tractors[side], vmax, 0.01)
             return 0.5 + 0.1 + sim_part / a.rate + 0.5, vmax
 
         deadline = t_down + 12.0

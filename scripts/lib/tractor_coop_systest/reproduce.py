@@ -218,6 +218,8 @@ def write_report(out, doc, repo=REPO):
         return ant, zone
 
     rows = []   # (what, paper, ours, unit, kind, tolerance) kind: rel | abs | info
+    wt, ew, tol = P["work_time_min"], P["efficiency_improvement_pct"], P["tolerance"]
+    ant, zone, pp = P["min_antenna_distance_m"], P["min_zone_distance_m"], tol["efficiency_pp"]
     def row(what, paper, ours, unit, kind="info", tol=None):
         rows.append((what, paper, ours, unit, kind, tol))
 
@@ -235,8 +237,6 @@ def write_report(out, doc, repo=REPO):
         row(f"Table 1: RT1 wait per turn, {label}", p["rt1"], W[s][0], "s", "rel", tol["wait_rel"])
         row(f"Table 1: RT2 wait per turn, {label}", p["rt2"], W[s][1], "s", "rel", tol["wait_rel"])
     ar = M["adjacent_rectangle"]
-    wt, ew, tol = P["work_time_min"], P["efficiency_improvement_pct"], P["tolerance"]
-    ant, zone, pp = P["min_antenna_distance_m"], P["min_zone_distance_m"], tol["efficiency_pp"]
     row("RT1 adjacent turn time (driving, holds excluded)", P["rt1_adjacent_turn_time_s"], ar["tractors"][0]["turn_drive_time_mean"], "s")
     row("two tractors, adjacent, rectangle: work time", wt["pair_adjacent_rectangle"], ar["total_time"] / 60, "min")
     row("one tractor, same field: work time", wt["single_adjacent"], ar["single_total_time"] / 60, "min")

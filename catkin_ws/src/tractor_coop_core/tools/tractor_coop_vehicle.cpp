@@ -6,7 +6,10 @@
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tractor_coop_core/common/Validate.hpp"
 #include "tractor_coop_core/common/YamlRead.hpp"
@@ -24,7 +27,7 @@ constexpr double kTimeLimit = 600.0;  // s of plant time for either phase
 
 void usage(std::ostream& out) {
   out << "usage: tractor_coop_vehicle --tractor FILE [--speed V --standstill S]\n"
-         "Prints the vehicle parameters of the tractor config FILE (config/tractors/rtN.yaml) as JSON, in SI\n"
+         "Prints the speed-response parameters of the tractor config FILE (config/tractors/rtN.yaml) as JSON, in SI\n"
          "units. With --speed (m/s, > 0) it also runs the core's VehiclePlant at that steady speed and adds:\n"
          "  stop_time          s from a zero speed command taking effect (after dead_time) until the speed\n"
          "                     is <= S m/s (--standstill, > 0, default 0.01)\n"
@@ -61,63 +64,45 @@ double secondsToStandstill(VehiclePlant& plant, double standstill) {
   return plant.time() - t0;
 }
 
-void field(const char* name, double v, bool last = false) {
-  std::printf("  \"%s\": %.17g%s\n", name, v, last ? "" : ",");
+// One JSON object of name: number rows.
+void printJson(const std::string& type, const std::vector<std::pair<const char*, double>>& rows) {
+  std::printf("{\n  \"type\": \"%s\"", type.c_str());
+  for (const auto& [name, v] : rows) std::printf(",\n  \"%s\": %.17g", name, v);
+  std::printf("\n}\n");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string tractor_file;
-  std::string speed_s, standstill_s = "0.01";
-  for (int i = 1; i < argc; ++i) {
+  // --option value pairs; the values are checked once the tractor's limits are known.
+  std::map<std::string, std::string> opt = {{"--standstill", "0.01"}};
+  for (int i = 1; i < argc; i += 2) {
     const std::string a = argv[i];
-    if ((a == "--tractor" || a == "--speed" || a == "--standstill") && i + 1 >= argc) {
-      std::cerr << "tractor_coop_vehicle: " << a << " needs a value\n";
-      usage(std::cerr);
-      return 2;
-    }
-    if (a == "--tractor") {
-      tractor_file = argv[++i];
-    } else if (a == "--speed") {
-      speed_s = argv[++i];
-    } else if (a == "--standstill") {
-      standstill_s = argv[++i];
-    } else if (a == "-h" || a == "--help") {
+    if (a == "-h" || a == "--help") {
       usage(std::cout);
       return 0;
-    } else {
-      std::cerr << "tractor_coop_vehicle: unknown argument " << a << "\n";
+    }
+    if ((a != "--tractor" && a != "--speed" && a != "--standstill") || i + 1 >= argc) {
+      std::cerr << "tractor_coop_vehicle: " << (i + 1 >= argc ? a + " needs a value" : "unknown argument " + a) << "\n";
       usage(std::cerr);
       return 2;
     }
+    opt[a] = argv[i + 1];
   }
-  if (tractor_file.empty()) {
+  if (!opt.count("--tractor")) {
     usage(std::cerr);
     return 2;
   }
   try {
-    const VehicleParams p = VehicleParams::fromYaml(tractor_coop::YamlReader::fromFile(tractor_file));
-    const bool with_speed = !speed_s.empty();
-    double speed = 0.0, standstill = 0.0;
-    if (with_speed) {
-      speed = tractor_coop::requireInRange("--speed", number("--speed", speed_s), 1e-6, p.max_speed);
-      standstill = tractor_coop::requireInRange("--standstill", number("--standstill", standstill_s), 1e-6, speed);
-    }
-    std::printf("{\n  \"type\": \"%s\",\n", p.type.c_str());
-    field("wheelbase", p.wheelbase);
-    field("min_turn_radius", p.min_turn_radius);
-    field("max_steer_angle", p.max_steer_angle);
-    field("max_steer_rate", p.max_steer_rate);
-    field("steer_gain", p.steer_gain);
-    field("speed_time_constant", p.speed_time_constant);
-    field("dead_time", p.dead_time);
-    field("max_speed", p.max_speed);
-    field("max_accel", p.max_accel);
-    field("max_decel", p.max_decel);
-    field("work_speed", p.work_speed);
-    field("robot_max_speed", p.robot_max_speed, !with_speed);
-    if (with_speed) {
+    const VehicleParams p = VehicleParams::fromYaml(tractor_coop::YamlReader::fromFile(opt["--tractor"]));
+    // The figures a stop depends on (the rest of VehicleParams is geometry).
+    std::vector<std::pair<const char*, double>> rows = {
+        {"dead_time", p.dead_time}, {"speed_time_constant", p.speed_time_constant}, {"max_accel", p.max_accel},
+        {"max_decel", p.max_decel}, {"max_speed", p.max_speed}, {"robot_max_speed", p.robot_max_speed}};
+    if (opt.count("--speed")) {
+      const double speed = tractor_coop::requireInRange("--speed", number("--speed", opt["--speed"]), 1e-6, p.max_speed);
+      const double standstill =
+          tractor_coop::requireInRange("--standstill", number("--standstill", opt["--standstill"]), 1e-6, speed);
       VehiclePlant lag = atSpeed(p, speed);
       lag.command(0.0, 0.0);
       lag.step(p.dead_time);  // the zero command takes effect
@@ -125,13 +110,10 @@ int main(int argc, char** argv) {
       VehiclePlant ecu = atSpeed(p, speed);
       ecu.emergencyStop();
       const double ecu_stop_time = secondsToStandstill(ecu, 0.0);
-      field("speed", speed);
-      field("standstill", standstill);
-      field("stop_time", stop_time);
-      field("ecu_stop_time", ecu_stop_time);
-      field("stopping_distance", p.stoppingDistance(speed), true);
+      rows.insert(rows.end(), {{"speed", speed}, {"standstill", standstill}, {"stop_time", stop_time},
+                               {"ecu_stop_time", ecu_stop_time}, {"stopping_distance", p.stoppingDistance(speed)}});
     }
-    std::printf("}\n");
+    printJson(p.type, rows);
   } catch (const std::exception& e) {
     std::cerr << "tractor_coop_vehicle: " << e.what() << "\n";
     return 2;

@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
-# Fault test: link loss and return during a headland turn, two tractor computers, full
-# stack. Network namespaces tcoop_job1 (RT1) and tcoop_job2 (RT2) joined by a veth pair
-# (scripts/lib/netns.sh), a ROS master in each, and in each one tractor's half of the stack on its own
-# lock-step sim clock at the same fixed rate (launch/sim_host_rt1.launch: stub ECU, navigator,
-# link_client; launch/sim_host_rt2.launch: stub ECU, navigator, cooperation server); the link is
-# LCM over the veth (ttl=1). The job is config/scenarios/test_short_pair.yaml. An agent in each
-# namespace (tractor_coop_systest.two_host_job agent) records that host's ground truth, states, commands and
-# link state with CLOCK_MONOTONIC times (the same in every namespace); the checker outside waits
-# until both tractors are in the headland turn, takes the veth down for ~3 s, asserts both stop
-# (true speed 0) within the derived bound and stay stopped, takes it up, asserts both resume and
-# the job completes, then merges both hosts' samples on the monotonic clock and runs the core's
-# RunRecorder over them (tractor_coop_job record): no collision, every swath once. Needs root.
+# Fault test: link loss and return during a headland turn, two tractor computers, full stack.
+# Network namespaces tcoop_job1 (RT1) and tcoop_job2 (RT2) joined by a veth pair
+# (scripts/lib/netns.sh), a ROS master in each, and in each one tractor's half of the stack on its
+# own lock-step sim clock at the same fixed rate (launch/sim_host_rt1.launch: stub ECU, navigator,
+# link_client; launch/sim_host_rt2.launch: stub ECU, navigator, cooperation server); the link is LCM
+# over the veth (ttl=1). The job is config/scenarios/test_short_pair.yaml. An agent in each
+# namespace (python3 -m tractor_coop_systest.two_host_job agent) records that host's ground truth,
+# states, commands and link state with CLOCK_MONOTONIC times (the same in every namespace); the
+# checker outside waits until both tractors are in the headland turn, takes the veth down for ~3 s,
+# asserts both stop (true speed 0) within the derived bound and stay stopped, takes it up, asserts
+# both resume and the job completes, then merges both hosts' samples on the monotonic clock and runs
+# the core's RunRecorder over them (tractor_coop_job record): no collision, every swath once. Needs
+# root.
 # Usage: two_host_job_test.sh <junit.xml>   (rate: $TCOOP_TWO_HOST_RATE, default 4)
 set -u
 source "$(dirname "$0")/../scripts/lib/systest_env.sh" "${1:-}" two_host_job_test

@@ -17,7 +17,7 @@ Job loadJob(const std::string& param, const std::string& scenario_file) {
   // RT1's park-out leg, as the batch simulator drives it (SimOptions::park_out, docs/simulator.md):
   // on adjacent swaths the zones overlap sideways, so RT2 can only finish its last pass beside RT1
   // if RT1 drives on straight past the end of its last pass into the headland.
-  const double park_out = tractor_coop::parkOutLength(job.scenario);
+  const double park_out = tractor_coop::parkOutLength(job.scenario, job.plan);
   for (auto& r : job.plan.routes)
     if (r.tractor_id == "rt1") r = tractor_coop::withParkOut(std::move(r), park_out);
   return job;

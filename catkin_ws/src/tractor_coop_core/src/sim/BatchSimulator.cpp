@@ -115,7 +115,7 @@ RunResult runScenario(const ScenarioOptions& sc) {
 
   std::vector<std::unique_ptr<SimTractor>> tractors;
   tractors.push_back(std::make_unique<SimTractor>(sc.rt1, plan.route("rt1"), plan.start_poses.at(0), sc.sim.seed,
-                                                  parkOutLength(sc)));
+                                                  parkOutLength(sc, plan)));
   if (formation)
     tractors.push_back(
         std::make_unique<SimTractor>(sc.rt2, plan.route("rt2"), plan.start_poses.at(1), sc.sim.seed + 1, 0.0));
@@ -378,11 +378,29 @@ RunResult runWithBaseline(const ScenarioOptions& scenario) {
   return r;
 }
 
-double parkOutLength(const ScenarioOptions& sc) {
+namespace {
+
+// The last point of a route's last non-empty segment; nullptr for a route without points.
+const TrajectoryPoint* routeEnd(const TractorRoute& route) {
+  for (auto it = route.segments.rbegin(); it != route.segments.rend(); ++it)
+    if (!it->points.empty()) return &it->points.back();
+  return nullptr;
+}
+
+}  // namespace
+
+double parkOutLength(const ScenarioOptions& sc, const Plan& plan) {
   if (sc.mode != ScenarioOptions::Mode::Formation) return 0.0;
   if (sc.sim.park_out >= 0.0) return sc.sim.park_out;
-  return sc.rt1.footprint.l_rear + sc.rt2.footprint.l_front + sc.cooperation.zoneLimit() +
-         sc.cooperation.zone_hysteresis + 0.5;
+  const double clear = sc.rt1.footprint.l_rear + sc.rt2.footprint.l_front + sc.cooperation.zoneLimit() +
+                       sc.cooperation.zone_hysteresis + 0.5;
+  const TrajectoryPoint* e1 = routeEnd(plan.route("rt1"));
+  const TrajectoryPoint* e2 = routeEnd(plan.route("rt2"));
+  if (e1 == nullptr || e2 == nullptr) return clear;
+  // How far RT2's route ends beyond RT1's along RT1's last heading; below a millimetre (abreast
+  // ends, rounding) it counts as none.
+  const double ahead = (e2->x - e1->x) * std::cos(e1->yaw) + (e2->y - e1->y) * std::sin(e1->yaw);
+  return ahead > 1e-3 ? clear + ahead : clear;
 }
 
 TractorRoute withParkOut(TractorRoute route, double length) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "tractor_coop_core/planning/CoveragePlanner.hpp"
 #include "tractor_coop_core/sim/BatchSimulator.hpp"
 
 namespace tractor_coop {
@@ -67,18 +68,38 @@ TEST(ParkOut, LeavesTheRouteAsItIsWithoutLengthOrWithoutALastLeg) {
 
 TEST(ParkOut, LengthIsTheScenariosOrRt1RearPlusRt2FrontPlusLimitHysteresisAndHalfAMetre) {
   ScenarioOptions s = ScenarioOptions::fromFile(kScenarios + "/adjacent_rectangle.yaml");
+  const Plan plan = planFormation(s.field, s.plan);
   ASSERT_LT(s.sim.park_out, 0.0);  // computed
   const double expected = s.rt1.footprint.l_rear + s.rt2.footprint.l_front + s.cooperation.zoneLimit() +
                           s.cooperation.zone_hysteresis + 0.5;
-  EXPECT_EQ(parkOutLength(s), expected);
-  EXPECT_NEAR(parkOutLength(s), 2.7 + 3.3 + 0.5 + 0.1 + 0.5, 1e-12);  // the paper's tractors, rectangles
+  EXPECT_EQ(parkOutLength(s, plan), expected);  // a rectangle: both routes end abreast
+  EXPECT_NEAR(parkOutLength(s, plan), 2.7 + 3.3 + 0.5 + 0.1 + 0.5, 1e-12);  // the paper's tractors, rectangles
   s.sim.park_out = 4.0;
-  EXPECT_EQ(parkOutLength(s), 4.0);
+  EXPECT_EQ(parkOutLength(s, plan), 4.0);
   s.sim.park_out = 0.0;
-  EXPECT_EQ(parkOutLength(s), 0.0);
+  EXPECT_EQ(parkOutLength(s, plan), 0.0);
   s.mode = ScenarioOptions::Mode::Single;  // no RT2 to make room for
   s.sim.park_out = 4.0;
-  EXPECT_EQ(parkOutLength(s), 0.0);
+  EXPECT_EQ(parkOutLength(s, plan), 0.0);
+}
+
+// Slanted row ends: RT2's last pass may end further along the heading than RT1's; RT1 then parks
+// that much further on, so that RT2 can finish its pass behind it.
+TEST(ParkOut, ReachesPastTheEndOfRt2sRouteAlongRt1sLastHeading) {
+  const ScenarioOptions s = ScenarioOptions::fromFile(kScenarios + "/adjacent_rectangle.yaml");
+  const double clear = s.rt1.footprint.l_rear + s.rt2.footprint.l_front + s.cooperation.zoneLimit() +
+                       s.cooperation.zone_hysteresis + 0.5;
+  Plan plan;
+  plan.routes.push_back(routeEndingNorth());  // RT1 ends at (10, 5) heading +y
+  TractorRoute rt2 = routeEndingNorth();
+  rt2.tractor_id = "rt2";
+  for (auto& p : rt2.segments.back().points) p.x = 12.2;  // the adjacent swath, abreast
+  plan.routes.push_back(rt2);
+  EXPECT_NEAR(parkOutLength(s, plan), clear, 1e-12);
+  for (auto& p : plan.routes[1].segments.back().points) p.y += 3.5;  // ends 3.5 m further on
+  EXPECT_NEAR(parkOutLength(s, plan), clear + 3.5, 1e-12);
+  for (auto& p : plan.routes[1].segments.back().points) p.y -= 6.0;  // ends 2.5 m short of RT1's end
+  EXPECT_NEAR(parkOutLength(s, plan), clear, 1e-12);
 }
 
 }  // namespace

@@ -46,9 +46,11 @@ std::vector<SinglePlanCandidate> singlePlanCandidates(const ScenarioOptions& sce
 /// efficiencies against the fastest one that completed.
 RunResult runWithBaseline(const ScenarioOptions& scenario);
 
-/// RT1's park-out length in m (SimOptions::park_out): in formation mode sim.park_out when >= 0,
-/// else rt1.l_rear + rt2.l_front + zone limit + hysteresis + 0.5 m; 0 in single mode.
-double parkOutLength(const ScenarioOptions& scenario);
+/// RT1's park-out length in m (SimOptions::park_out) for `plan` (the scenario's plan): in formation
+/// mode sim.park_out when >= 0, else rt1.l_rear + rt2.l_front + zone limit + hysteresis + 0.5 m past
+/// the end of RT2's route, measured along RT1's last heading (on a rectangle both routes end abreast;
+/// on slanted row ends RT2's may end further on, and RT1 must park clear of it); 0 in single mode.
+double parkOutLength(const ScenarioOptions& scenario, const Plan& plan);
 
 /// `route` with its last segment driven on straight by `length` m (the park-out leg: points every
 /// <= 0.5 m along the last point's yaw, s continued, curvature 0). The batch simulator and the ROS

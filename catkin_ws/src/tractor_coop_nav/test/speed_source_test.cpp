@@ -127,7 +127,9 @@ class NavigatorSpeed : public ::testing::Test {
  protected:
   void SetUp() override {
     cfg_ = loadTractorConfig("rt1", "rt1", std::string(TRACTOR_COOP_REPO_DIR) + "/config/tractors/rt1.yaml");
-    plan_ = planSingle(Field::rectangle(40.0, 2, 2.2, 7.0), PlanOptions{});
+    PlanOptions plan_opt;
+    plan_opt.require_turns_inside = false;  // as test_short_single: the 2-swath field's turn leaves both sides
+    plan_ = planSingle(Field::rectangle(40.0, 2, 2.2, 7.0), plan_opt);
     can::LoopbackOptions lo;
     lo.directory = "/tmp/tractor_coop_can_speed_" + std::to_string(::getpid());
     nav_bus_ = std::make_unique<can::LoopbackCanDriver>("speed", lo);

@@ -147,6 +147,10 @@ int main(int argc, char** argv) {
       stat.add("estop " + peer, peer_engaged ? "engaged" : "released");
     });
 
+    // The timer's scheduled time of the cycle being run: what the sim clock is acknowledged with, so
+    // the acknowledged cycles fall on the period grid even where the cycle itself runs on the time it
+    // fired (sim time without lock-stepped states).
+    ros::Time scheduled;
     runCycle = [&](const ros::Time& now) {
       std::lock_guard<std::mutex> publish_lock(publish_mutex);
       tractor_coop_server::ServerCycle c;
@@ -187,11 +191,12 @@ int main(int argc, char** argv) {
         last_step = c.status.step;
       }
       updater.update();
-      ack.done(now);
+      ack.done(scheduled.isZero() ? now : scheduled);
     };
     // In lock step every cycle is stamped with its scheduled time (the clock cannot pass it before the
     // acknowledgement); on wall time with the time it ran.
     ros::Timer timer = nh.createTimer(ros::Duration(so.period), [&](const ros::TimerEvent& ev) {
+      scheduled = ev.current_expected;
       cycle.due(cycle.enabled() || ev.current_real.isZero() ? ev.current_expected : ev.current_real);
     });
     // Created at the first tick T0 (above): nothing of this node is due before T0 + period. Saying so

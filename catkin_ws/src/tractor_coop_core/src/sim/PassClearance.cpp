@@ -80,7 +80,11 @@ void checkPassClearance(const Plan& plan, const CooperationOptions& cooperation,
         std::to_string(p.to_pass + 1) + ") RT1 drives its next swath " + std::to_string(p.rt1_swath + 1) + " past RT2 on swath " +
         std::to_string(p.rt2_swath + 1) + ", " + m3(p.distance) + " m away; " + zones + ", limit " + m3(limit) +
         " m, " + m3(2.0 * kPassByTrackingAllowance) + " m tracking allowance) need a distance in [" + m3(need) +
-        ", inf) m there, or they " + (p.distance < need - limit - 2.0 * kPassByTrackingAllowance ? "overlap" : "come below the limit");
+        ", inf) m there, or they " + (p.distance < need - limit - 2.0 * kPassByTrackingAllowance ? "overlap" : "come below the limit") +
+        "; the figures come from " +
+        (circle ? "cooperation.zone_limit_circle and both tractors' footprint.l_width, footprint.l_front, footprint.l_rear"
+                : "cooperation.zone_limit_rectangle and both tractors' footprint.l_width") +
+        ", the distance from field.swath_width and the pass order";
     if (plan.options.order == PlanOptions::Order::Adjacent) {
       // The adjacent order already has the widest pass-by a field of these swaths offers (three swaths).
       failInput(model_key, toString(cooperation.model),

@@ -124,6 +124,15 @@ def main():
     if formation and single is not None and not single.get("failure") and pair.get("total_time"):
         pair["single_total_time"] = single["total_time"]
         pair["efficiency_improvement"] = single["total_time"] / pair["total_time"] - 1.0
+        pair["efficiency_per_robot"] = single["total_time"] / (2.0 * pair["total_time"])
+        # The best single-tractor plan among the orders the planner offers, timed by the batch
+        # simulator (the graph runs only the scenario's own baseline plan).
+        if batch is not None and batch.get("best_single_total_time"):
+            best = batch["best_single_total_time"]
+            pair["best_single_plan"] = batch.get("best_single_plan", "")
+            pair["best_single_total_time"] = best
+            pair["efficiency_improvement_best"] = best / pair["total_time"] - 1.0
+            pair["efficiency_per_robot_best"] = best / (2.0 * pair["total_time"])
         with open(os.path.join(out, "metrics.json"), "w") as f:
             json.dump(pair, f, indent=2)
             f.write("\n")
@@ -141,7 +150,14 @@ def main():
              + (f", single tractor {num(single.get('total_time'))} s ({num(single.get('total_time') / 60.0, '{:.2f}')} min)"
                 if formation and single else ""))
     if formation:
-        S.append(f"efficiency improvement E_w = T_one / T_two - 1: {num(pair.get('efficiency_improvement'), '{:.1%}')}")
+        S.append(f"efficiency improvement E_w = T_one / T_two - 1: {num(pair.get('efficiency_improvement'), '{:.1%}')}, "
+                 f"per robot T_one / (N T_two): {num(pair.get('efficiency_per_robot'), '{:.1%}')} "
+                 "(against this report's single run)")
+        if pair.get("best_single_total_time"):
+            S.append(f"against the best single-tractor plan ({pair.get('best_single_plan')}, "
+                     f"{num(pair['best_single_total_time'])} s in the batch simulator): "
+                     f"E_w = {num(pair.get('efficiency_improvement_best'), '{:.1%}')}, "
+                     f"per robot = {num(pair.get('efficiency_per_robot_best'), '{:.1%}')}")
         for tid, w in waits(pair).items():
             t = next(x for x in pair["tractors"] if x["id"] == tid)
             S.append(f"{tid} waits per turn [s]: " + ", ".join(num(x) for x in w)

@@ -127,6 +127,7 @@ class PairRun:
         self.extra = {}                                  # topic -> [(wall, msg)] (subscribe())
         self._rospy = None
         self._finishing = threading.Lock()
+        self._finisher = None  # the thread that took _finishing
         # A hung test still ends (a failed case, every process stopped) and SIGTERM/SIGINT stop the stack.
         self._guard = threading.Timer(wall_limit, self._wall_limit_hit, args=(wall_limit,))
         self._guard.daemon = True
@@ -227,7 +228,14 @@ class PairRun:
     def finish(self):
         """Stops every process, writes the JUnit file, keeps the logs on a failure; exits."""
         if not self._finishing.acquire(blocking=False):
-            return  # the other thread is finishing
+            if self._finisher != threading.get_ident():
+                # The other thread (the wall-time guard, or the test's own end) is finishing and ends
+                # the process with os._exit once the JUnit file is written: wait for that. Returning
+                # would let the main thread end the interpreter, and the daemon guard thread with it,
+                # before the file is written.
+                threading.Event().wait()
+            return  # a signal handler inside this thread's own finish: let that finish go on
+        self._finisher = threading.get_ident()
         for p in reversed(self.procs):
             if p.poll() is None:
                 try:

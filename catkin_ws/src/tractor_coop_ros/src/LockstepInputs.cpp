@@ -17,7 +17,6 @@ LockstepInputs::LockstepInputs(double give_up_after) : give_up_after_(give_up_af
 void LockstepInputs::received(const std::string& input, double stamp) {
   Input& in = inputs_.emplace(input, Input{kNever}).first->second;
   if (stamp > in.stamp) in.stamp = stamp;
-  in.given_up = false;
 }
 
 void LockstepInputs::beginWait(double wall_now) { wait_start_ = wall_now; }
@@ -27,7 +26,13 @@ bool LockstepInputs::ready(const std::vector<LockstepNeed>& needs, double wall_n
   const bool timed_out = wall_now - wait_start_ >= give_up_after_;
   for (const LockstepNeed& n : needs) {
     Input& in = inputs_.emplace(n.input, Input{kNever}).first->second;
-    if (in.given_up || in.stamp >= n.min_stamp) continue;
+    if (in.given_up) {
+      // Awaited again once it has caught up with the cycles: a producer that resumed behind the
+      // clock (frozen, respawned) would otherwise cost the wait limit on every cycle.
+      if (in.stamp >= n.min_stamp) in.given_up = false;
+      continue;
+    }
+    if (in.stamp >= n.min_stamp) continue;
     if (timed_out) {
       in.given_up = true;
       if (given_up) given_up->push_back(n.input);

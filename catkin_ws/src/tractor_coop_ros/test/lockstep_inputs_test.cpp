@@ -31,7 +31,7 @@ TEST(LockstepInputs, AnOlderStampNeverMovesAnInputBack) {
   EXPECT_EQ(in.lastStamp("never"), -std::numeric_limits<double>::infinity());
 }
 
-TEST(LockstepInputs, GivesUpASilentInputOnceAndReadmitsItOnItsNextMessage) {
+TEST(LockstepInputs, GivesUpASilentInputOnceAndReadmitsItWhenItHasCaughtUp) {
   LockstepInputs in(2.0);
   std::vector<std::string> given_up;
   in.received("pose", 1.0);
@@ -46,12 +46,19 @@ TEST(LockstepInputs, GivesUpASilentInputOnceAndReadmitsItOnItsNextMessage) {
   in.beginWait(12.1);
   EXPECT_TRUE(in.ready({{"pose", 1.2}}, 12.1, &given_up));
   EXPECT_TRUE(given_up.empty());
-  // ...until it delivers again: then it is awaited as before.
+  // ...nor while it delivers behind the clock (a producer resumed late: no wait on every cycle)...
   in.received("pose", 5.0);
   in.beginWait(20.0);
-  EXPECT_FALSE(in.ready({{"pose", 5.1}}, 20.0, &given_up));
+  EXPECT_TRUE(in.ready({{"pose", 5.1}}, 20.0, &given_up));
+  EXPECT_TRUE(given_up.empty());
+  // ...until it delivers a message of the cycle it is needed for: then it is awaited as before.
   in.received("pose", 5.1);
   EXPECT_TRUE(in.ready({{"pose", 5.1}}, 20.0, &given_up));
+  in.beginWait(20.1);
+  EXPECT_FALSE(in.ready({{"pose", 5.2}}, 20.1, &given_up));
+  in.received("pose", 5.2);
+  EXPECT_TRUE(in.ready({{"pose", 5.2}}, 20.1, &given_up));
+  EXPECT_TRUE(given_up.empty());
 }
 
 TEST(LockstepInputs, RefusesANonPositiveGiveUpTime) {

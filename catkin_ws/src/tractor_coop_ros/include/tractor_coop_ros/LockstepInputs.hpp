@@ -19,12 +19,13 @@ struct LockstepNeed {
 /// is a race between processes and threads. A cycle that waits for its inputs by stamp makes that order
 /// the same in every run. An input awaited for `give_up_after` wall s without a message is given up
 /// (its producer died, was frozen, or stopped publishing, e.g. on a degraded GNSS fix): the cycle runs
-/// without it, and it is not awaited again until it delivers a message. ROS-free; times in s.
+/// without it, and it is not awaited again until it delivers a message of the cycle it is needed for
+/// (a producer that resumed behind the clock is not waited for on every cycle). ROS-free; times in s.
 class LockstepInputs {
  public:
   explicit LockstepInputs(double give_up_after = 2.0);
 
-  /// A message of `input` stamped `stamp` arrived (re-admits a given-up input).
+  /// A message of `input` stamped `stamp` arrived.
   void received(const std::string& input, double stamp);
   /// A cycle starts waiting at wall time `wall_now`.
   void beginWait(double wall_now);
